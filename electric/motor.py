@@ -1,0 +1,202 @@
+"""Three-phase asynchronous (induction) traction motor in Park's αβ–dq equations, Eqs. (5)–(7).
+
+Convention (MODEL-NOTES, "The inductance convention"): the transform is power invariant, so the
+stator voltage vector is ``u = √(3/2)·U·(cos ω_e t, sin ω_e t)`` with ``U`` the *peak phase* voltage,
+``Ls`` and ``Lr`` are per-phase self-inductances and ``Lm`` the peak stator–rotor mutual inductance.
+The αβ–dq inductance matrix of Eq. (5) is then
+
+    L = [[Ls + Lm/2, 0,         3/2·Lm,    0        ],
+         [0,         Ls + Lm/2, 0,         3/2·Lm   ],
+         [3/2·Lm,    0,         Lr + Lm/2, 0        ],
+         [0,         3/2·Lm,    0,         Lr + Lm/2]]
+
+and Eq. (5), read as ``L di/dt + R(φ̇₁) i = u(t)`` (MODEL-NOTES, Equations 2), has rotor rows that are
+the stationary-frame rotor equation ``0 = dψ_r/dt + Rr·i_r − j·p·φ̇₁·ψ_r``.
+
+The hot-path functions :func:`supply_voltage`, :func:`park_didt`, :func:`park_torque` and :func:`park_power` are plain scalar
+code over a constants vector ``k`` (see :data:`K_NAMES`), so that the same code serves the Exudyn user
+functions (called with a tuple) and the numba-compiled reference RK4 (called with a float64 array).
+"""
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass, field
+
+#: Order of the motor constants vector used by the hot-path functions.
+K_NAMES = ("Rs", "Rr", "p", "M", "Lss", "Lrr", "u_amp", "omega_e", "g_s", "g_m", "g_r")
+K_RS, K_RR, K_P, K_M, K_LSS, K_LRR, K_UAMP, K_WE, K_GS, K_GM, K_GR = range(len(K_NAMES))
+
+
+def supply_voltage(t, k):
+    """Direct-on-line stator voltage (u_α, u_β) = √(3/2)·U·(cos ω_e t, sin ω_e t) [V], Eq. (5)."""
+    we_t = k[7] * t
+    return k[6] * math.cos(we_t), k[6] * math.sin(we_t)
+
+
+def park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
+    """di/dt of the four currents, Eq. (5) solved for di/dt: ``L⁻¹·(u − R(φ̇₁)·i)``.
+
+    ``(u_alpha, u_beta)`` is the stator voltage [V] (:func:`supply_voltage` for the direct-on-line
+    supply), ``omega`` the rotor's mechanical speed φ̇₁ [rad/s]. Returns a 4-tuple [A/s]. ``L⁻¹``
+    enters through its three distinct entries ``g_s, g_m, g_r``; nothing else is allocated.
+    """
+    p_omega = k[2] * omega
+    M = k[3]
+    Lrr = k[5]
+    # u − R(φ̇₁)·i, rows of Eq. (5)
+    r1 = u_alpha - k[0] * i_s_alpha
+    r2 = u_beta - k[0] * i_s_beta
+    r3 = -(M * p_omega * i_s_beta + k[1] * i_r_d + p_omega * Lrr * i_r_q)
+    r4 = M * p_omega * i_s_alpha + p_omega * Lrr * i_r_d - k[1] * i_r_q
+    g_s = k[8]
+    g_m = k[9]
+    g_r = k[10]
+    return (g_s * r1 - g_m * r3,
+            g_s * r2 - g_m * r4,
+            g_r * r3 - g_m * r1,
+            g_r * r4 - g_m * r2)
+
+
+def park_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+    """Electromagnetic torque M_s of Eq. (6) [Nm]: 3/2·p·Lm·(i_β^s·i_d^r − i_α^s·i_q^r)."""
+    return k[2] * k[3] * (i_s_beta * i_r_d - i_s_alpha * i_r_q)
+
+
+def park_power(u_alpha, u_beta, i_s_alpha, i_s_beta):
+    """Electric input power, the integrand of Eq. (7) [W]: u_α·i_α + u_β·i_β."""
+    return u_alpha * i_s_alpha + u_beta * i_s_beta
+
+
+@dataclass(frozen=True)
+class InductionMotor:
+    """Squirrel-cage induction motor on a direct-on-line sinusoidal supply (paper, Eqs. 5–7).
+
+    ==========  ======  =========  ====================================================================
+    parameter   unit    default    description and source
+    ==========  ======  =========  ====================================================================
+    Rs          Ω       0.288      stator resistance, paper Sec. 2
+    Rr          Ω       0.158      rotor resistance referred to the stator, paper Sec. 2
+    Lm          H       0.0412     peak stator–rotor mutual inductance, paper Sec. 2 (MODEL-NOTES 3)
+    Ls          H       0.0425     stator per-phase self-inductance, paper Sec. 2
+    Lr          H       0.0418     rotor per-phase self-inductance (L_r'), paper Sec. 2
+    pole_pairs  –       4          number of pole pairs p, paper Sec. 2
+    U           V       3000       peak phase supply voltage, paper Sec. 2 (MODEL-NOTES 3: peak phase)
+    f_supply    Hz      60         supply frequency, ω_e = 2π·f_supply, paper Sec. 2
+    ==========  ======  =========  ====================================================================
+
+    The inductance matrix is inverted once, here; the hot path uses the constants vector :attr:`k`.
+    """
+
+    Rs: float = 0.288
+    Rr: float = 0.158
+    Lm: float = 0.0412
+    Ls: float = 0.0425
+    Lr: float = 0.0418
+    pole_pairs: int = 4
+    U: float = 3000.0
+    f_supply: float = 60.0
+    k: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        for name in ("Rs", "Rr", "Lm", "Ls", "Lr", "U", "f_supply"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"motor.{name} = {value!r}: must be a finite number > 0")
+        if isinstance(self.pole_pairs, bool) or not isinstance(self.pole_pairs, int) or self.pole_pairs < 1:
+            raise ValueError(f"motor.pole_pairs = {self.pole_pairs!r}: must be an integer >= 1")
+        Lss = self.Ls + 0.5 * self.Lm
+        Lrr = self.Lr + 0.5 * self.Lm
+        M = 1.5 * self.Lm
+        det = Lss * Lrr - M * M
+        # L = [[Lss, M], [M, Lrr]] ⊗ I₂ is positive definite iff Lss > 0 and det > 0.
+        if det <= 0.0:
+            raise ValueError(
+                f"motor inductances Ls={self.Ls!r}, Lr={self.Lr!r}, Lm={self.Lm!r}: the inductance matrix of "
+                f"Eq. (5) is not positive definite ((Ls+Lm/2)(Lr+Lm/2) - (3/2 Lm)^2 = {det:.4g} <= 0); "
+                f"physical machines have Ls > Lm and Lr > Lm (positive leakage)")
+        k = (self.Rs, self.Rr, float(self.pole_pairs), M, Lss, Lrr,
+             math.sqrt(1.5) * self.U, 2.0 * math.pi * self.f_supply,
+             Lrr / det, M / det, Lss / det)
+        object.__setattr__(self, "k", k)
+
+    # -- derived quantities --------------------------------------------------------------------
+    @property
+    def omega_e(self) -> float:
+        """Supply circular frequency ω_e [rad/s]."""
+        return 2.0 * math.pi * self.f_supply
+
+    @property
+    def omega_sync(self) -> float:
+        """Synchronous mechanical speed ω_e/p [rad/s]."""
+        return self.omega_e / self.pole_pairs
+
+    @property
+    def leakage_factor(self) -> float:
+        """σ = 1 − (3/2·Lm)² / ((Ls + Lm/2)(Lr + Lm/2)); ≈ 0.030 for the paper's motor."""
+        return 1.0 - self.k[K_M] ** 2 / (self.k[K_LSS] * self.k[K_LRR])
+
+    def inductance_matrix(self):
+        """The 4×4 inductance matrix L of Eq. (5) as nested lists [H]."""
+        Lss, Lrr, M = self.k[K_LSS], self.k[K_LRR], self.k[K_M]
+        return [[Lss, 0.0, M, 0.0], [0.0, Lss, 0.0, M], [M, 0.0, Lrr, 0.0], [0.0, M, 0.0, Lrr]]
+
+    # -- dynamic model -------------------------------------------------------------------------
+    def derivatives(self, t, currents, omega):
+        """di/dt of ``currents = (i_s_alpha, i_s_beta, i_r_d, i_r_q)`` [A] at rotor speed ``omega``
+        [rad/s] and time ``t`` [s], Eq. (5). Returns a 4-tuple [A/s]."""
+        ia, ib, ird, irq = currents
+        u_alpha, u_beta = supply_voltage(t, self.k)
+        return park_didt(u_alpha, u_beta, ia, ib, ird, irq, omega, self.k)
+
+    def torque(self, currents):
+        """Electromagnetic torque, Eq. (6) [Nm]."""
+        ia, ib, ird, irq = currents
+        return park_torque(ia, ib, ird, irq, self.k)
+
+    def power(self, t, currents):
+        """Electric input power p_el(t), the integrand of Eq. (7) [W]."""
+        u_alpha, u_beta = supply_voltage(t, self.k)
+        return park_power(u_alpha, u_beta, currents[0], currents[1])
+
+    def magnetic_energy(self, currents):
+        """½·iᵀ·L·i [J]."""
+        ia, ib, ird, irq = currents
+        Lss, Lrr, M = self.k[K_LSS], self.k[K_LRR], self.k[K_M]
+        return 0.5 * (Lss * (ia * ia + ib * ib) + Lrr * (ird * ird + irq * irq)) + M * (ia * ird + ib * irq)
+
+    # -- steady state (phasor / equivalent circuit) ----------------------------------------------
+    def steady_state_phasors(self, omega):
+        """Complex stator and rotor current phasors ``(I_s, I_r)`` [A] at constant rotor speed.
+
+        In steady state every αβ quantity rotates as ``X·e^{jω_e t}``. With ``i_s = i_α + j·i_β`` and
+        ``i_r = i_d + j·i_q``, Eq. (5) becomes the equivalent-circuit pair
+
+            √(3/2)·U = (Rs + jω_e·Lss)·I_s + jω_e·M·I_r
+            0        = j(ω_e − p·ω)·(M·I_s + Lrr·I_r) + Rr·I_r
+
+        which is solved here in closed form, independently of the time integration.
+        """
+        Lss, Lrr, M = self.k[K_LSS], self.k[K_LRR], self.k[K_M]
+        we = self.omega_e
+        slip_w = we - self.pole_pairs * omega          # rotor-frame (slip) frequency
+        z_rr = self.Rr + 1j * slip_w * Lrr
+        # I_r = −j·slip_w·M·I_s / z_rr
+        ratio = -1j * slip_w * M / z_rr
+        I_s = complex(self.k[K_UAMP]) / (self.Rs + 1j * we * Lss + 1j * we * M * ratio)
+        return I_s, ratio * I_s
+
+    def steady_state_currents(self, omega, t=0.0):
+        """Steady-state ``(i_s_alpha, i_s_beta, i_r_d, i_r_q)`` [A] at time ``t`` for constant ``omega``."""
+        I_s, I_r = self.steady_state_phasors(omega)
+        rot = cmath.exp(1j * self.omega_e * t)
+        i_s, i_r = I_s * rot, I_r * rot
+        return (i_s.real, i_s.imag, i_r.real, i_r.imag)
+
+    def steady_state_torque(self, omega):
+        """Steady-state electromagnetic torque at constant rotor speed ``omega`` [Nm]."""
+        return self.torque(self.steady_state_currents(omega))
+
+    def steady_state_power(self, omega):
+        """Steady-state electric input power at constant rotor speed ``omega`` [W] (constant in time)."""
+        return self.power(0.0, self.steady_state_currents(omega))

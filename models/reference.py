@@ -1,0 +1,193 @@
+"""Independent reference model: hand-built matrices of Eq. (1) and a compiled fixed-step RK4.
+
+This is the cross-check for the Exudyn model, so it shares no mechanical assembly with it: the
+matrices below are written out by hand from MODEL-NOTES ("Mechanical layout"). It shares the motor
+equations (``electric.motor``) and the adhesion laws (``models.adhesion``), compiled with numba.
+
+Degrees of freedom: φ1 rotor, φ2 pinion (gear angle = χ·φ2), φ3 left wheel, φ4 right wheel.
+State ``y`` (12): φ1..φ4, φ̇1..φ̇4, i_s_alpha, i_s_beta, i_r_d, i_r_q; internally a 13th entry
+accumulates the electric energy ∫p_el dt of Eq. (7) with the same RK4 weights.
+
+    I·φ̈ + C·φ̇ + K·φ = M_drive − M_creep                         (Eq. 1, MODEL-NOTES 1)
+    M_drive = (M_s, 0, 0, 0),  M_s from Eq. (6)
+    M_creep = (0, 0, r·μ(s_l)·N, r·μ(s_r)·N),  s_i = (r·φ̇_i − V)/V  (Eqs. 2–3, MODEL-NOTES 5–6)
+    L·di/dt + R(φ̇1)·i = u(t)                                     (Eq. 5)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from electric.motor import park_didt, park_power, park_torque, supply_voltage
+
+from .adhesion import KIND_EQ4, eq4_mu, polach_mu
+
+N_STATES = 12
+#: A state beyond these bounds is a divergence, not physics: |φ̇| in rad/s, |i| in A, |φ| in rad.
+OMEGA_LIMIT = 1.0e4
+CURRENT_LIMIT = 1.0e6
+ANGLE_LIMIT = 1.0e9
+
+
+def matrices(params):
+    """Hand-built inertia, stiffness and damping matrices ``I, K, C`` (4×4) of Eq. (1)."""
+    d = params.drivetrain
+    chi = d.chi
+    I = np.diag([d.I_s, d.I_z + chi * chi * d.I_g, d.I_kl, d.I_kr])
+    K = np.array([[d.k1, -d.k1, 0.0, 0.0],
+                  [-d.k1, d.k1 + chi * chi * (d.k2 + d.k3), -chi * d.k2, -chi * d.k3],
+                  [0.0, -chi * d.k2, d.k2, 0.0],
+                  [0.0, -chi * d.k3, 0.0, d.k3]])
+    C = np.array([[d.c1, -d.c1, 0.0, 0.0],
+                  [-d.c1, d.c1 + chi * chi * (d.c2 + d.c3), -chi * d.c2, -chi * d.c3],
+                  [0.0, -chi * d.c2, d.c2, 0.0],
+                  [0.0, -chi * d.c3, 0.0, d.c3]])
+    return I, K, C
+
+
+def initial_state(params):
+    """Default initial state of issue 2 (see ``models.parameters.Initial``), 12 entries."""
+    y = np.zeros(N_STATES)
+    tw = params.initial.twist0
+    y[2] = 0.5 * tw
+    y[3] = -0.5 * tw
+    w_sync = params.motor.omega_sync
+    y[4] = w_sync
+    y[5] = w_sync
+    y[6] = params.drivetrain.chi * w_sync
+    y[7] = params.drivetrain.chi * w_sync
+    return y
+
+
+# -- compiled kernel ----------------------------------------------------------------------------
+_didt = njit(cache=True)(park_didt)
+_torque = njit(cache=True)(park_torque)
+_power = njit(cache=True)(park_power)
+_supply = njit(cache=True)(supply_voltage)
+_eq4 = njit(cache=True)(eq4_mu)
+_polach = njit(cache=True)(polach_mu)
+
+
+@njit(cache=True)
+def _mu(kind, s, w, c):
+    if kind == KIND_EQ4:
+        return _eq4(s, c)
+    return _polach(s, w, c)
+
+
+@njit(cache=True)
+def _rhs(u_alpha, u_beta, y, dy, Iinv, K, C, km, kind, cl, r, N, V):
+    """dy/dt of the 12 states plus the energy accumulator, written into ``dy``, for the stator
+    voltage (u_alpha, u_beta) at the stage's time."""
+    T_motor = _torque(y[8], y[9], y[10], y[11], km)
+    w_l = r * y[6] - V
+    w_r = r * y[7] - V
+    T_l = r * N * _mu(kind, w_l / V, w_l, cl)
+    T_r = r * N * _mu(kind, w_r / V, w_r, cl)
+    for i in range(4):
+        f = 0.0
+        for j in range(4):
+            f -= K[i, j] * y[j] + C[i, j] * y[4 + j]
+        if i == 0:
+            f += T_motor
+        elif i == 2:
+            f -= T_l
+        elif i == 3:
+            f -= T_r
+        dy[i] = y[4 + i]
+        dy[4 + i] = Iinv[i] * f
+    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[8], y[9], y[10], y[11], y[4], km)
+    dy[8] = d0
+    dy[9] = d1
+    dy[10] = d2
+    dy[11] = d3
+    dy[12] = _power(u_alpha, u_beta, y[8], y[9])
+
+
+@njit(cache=True)
+def _check(y):
+    """0 if ``y`` is finite and within the physical bounds, else 1 + the index of the first bad state."""
+    for i in range(12):
+        v = y[i]
+        if not math.isfinite(v):
+            return i + 1
+        a = abs(v)
+        if i < 4:
+            if a > ANGLE_LIMIT:
+                return i + 1
+        elif i < 8:
+            if a > OMEGA_LIMIT:
+                return i + 1
+        elif a > CURRENT_LIMIT:
+            return i + 1
+    return 0
+
+
+@njit(cache=True)
+def rk4_run(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, kind, cl, r, N, V):
+    """Advance ``y`` (13 entries, in place) by ``n_steps`` classical RK4 steps of size ``h``.
+
+    Step numbers run from ``step0``; t = t0 + step·h (no accumulated round-off). After every
+    ``stride``-th step the 12 states are written to ``out[row]``, starting at ``row0``. Returns
+    ``(status, steps_done, rows_written)``; status 0 is success, else 1 + index of the state that left
+    the physical range. Nothing is allocated per step.
+    """
+    n = y.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    row = row0
+    half = 0.5 * h
+    for s in range(n_steps):
+        step = step0 + s
+        t = t0 + step * h
+        # the supply voltage at the three distinct stage times, computed once each
+        ua0, ub0 = _supply(t, km)
+        ua1, ub1 = _supply(t + half, km)
+        ua2, ub2 = _supply(t + h, km)
+        _rhs(ua0, ub0, y, k1, Iinv, K, C, km, kind, cl, r, N, V)
+        for i in range(n):
+            tmp[i] = y[i] + half * k1[i]
+        _rhs(ua1, ub1, tmp, k2, Iinv, K, C, km, kind, cl, r, N, V)
+        for i in range(n):
+            tmp[i] = y[i] + half * k2[i]
+        _rhs(ua1, ub1, tmp, k3, Iinv, K, C, km, kind, cl, r, N, V)
+        for i in range(n):
+            tmp[i] = y[i] + h * k3[i]
+        _rhs(ua2, ub2, tmp, k4, Iinv, K, C, km, kind, cl, r, N, V)
+        for i in range(n):
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        status = _check(y)
+        if status != 0:
+            return status, s + 1, row - row0
+        if (step + 1) % stride == 0:
+            for i in range(12):
+                out[row, i] = y[i]
+            row += 1
+    return 0, n_steps, row - row0
+
+
+def kernel_args(params):
+    """The constant arguments of :func:`rk4_run` / :func:`_rhs` for ``params``."""
+    I, K, C = matrices(params)
+    law = params.adhesion_law()
+    cl = np.zeros(6)
+    coeffs = law.coefficients
+    cl[:len(coeffs)] = coeffs
+    return (1.0 / np.diag(I), K, C, np.asarray(params.motor.k, dtype=float), int(law.kind), cl,
+            float(params.wheelset.r), float(params.normal_force), float(params.V))
+
+
+def rhs(params, t, y):
+    """The coupled right-hand side dy/dt of the 12 states at time ``t`` (a convenience wrapper)."""
+    y13 = np.zeros(13)
+    y13[:12] = y
+    dy = np.zeros(13)
+    args = kernel_args(params)
+    ua, ub = supply_voltage(float(t), args[3])
+    _rhs(ua, ub, y13, dy, *args)
+    return dy[:12]
