@@ -304,8 +304,11 @@ def _check_type(section, key, value, cls):
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where}: must be an integer >= 1")
         return
-    if value is None and key in ("V", "s0"):
-        return
+    if value is None:
+        if key in ("V", "s0"):
+            return
+        raise ConfigError(f"{section}.{key} is missing (given as none): must be a number"
+                          + (f", e.g. the default {default!r}" if default is not None else ""))
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigError(f"{where}: must be a number"
                           + (f" (default {default!r})" if default is not None else ""))

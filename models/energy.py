@@ -1,0 +1,48 @@
+"""Energy balance of a run, from its time series alone.
+
+The electric input ∫p_el dt (Eq. 7) equals the resistive losses, the change in magnetic energy
+½iᵀLi, the creep work Σ∫T_creep·ω dt, the damper losses ∫φ̇ᵀCφ̇ dt and the change in kinetic and
+elastic energy ½φ̇ᵀIφ̇ + ½φᵀKφ. A wrong sign or factor anywhere in Eqs. (1)–(6) breaks it.
+The integrals use the trapezoidal rule over the samples, so sample at ``output_dt = h`` for a tight
+check.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .reference import matrices
+from .timeseries import TimeSeries, trapezoid
+
+
+def energy_balance(ts: TimeSeries, params) -> dict:
+    """Terms of the energy balance [J] and the relative residual (input − sum of terms)/input."""
+    t = ts.t
+    m = params.motor
+    phi = np.column_stack([ts["phi_motor"], ts["phi_pinion"], ts["phi_wheel_l"], ts["phi_wheel_r"]])
+    omega = np.column_stack([ts["omega_motor"], ts["omega_pinion"], ts["omega_wheel_l"], ts["omega_wheel_r"]])
+    currents = np.column_stack([ts["i_s_alpha"], ts["i_s_beta"], ts["i_r_d"], ts["i_r_q"]])
+    I, K, C = matrices(params)
+    L = np.array(m.inductance_matrix())
+
+    def quad(M, x):  # row-wise xᵀ M x
+        return np.einsum("ni,ij,nj->n", x, M, x)
+
+    e_in = trapezoid(ts["p_el"], t)
+    p_res = m.Rs * (currents[:, 0] ** 2 + currents[:, 1] ** 2) + m.Rr * (currents[:, 2] ** 2 + currents[:, 3] ** 2)
+    e_res = trapezoid(p_res, t)
+    e_mag = 0.5 * quad(L, currents)
+    e_creep = trapezoid(ts["T_creep_l"] * ts["omega_wheel_l"] + ts["T_creep_r"] * ts["omega_wheel_r"], t)
+    e_damp = trapezoid(quad(C, omega), t)
+    e_mech = 0.5 * quad(I, omega) + 0.5 * quad(K, phi)
+    terms = {
+        "electric_input": e_in,
+        "resistive_losses": e_res,
+        "magnetic_energy_change": float(e_mag[-1] - e_mag[0]),
+        "creep_work": e_creep,
+        "damper_losses": e_damp,
+        "mechanical_energy_change": float(e_mech[-1] - e_mech[0]),
+    }
+    out_sum = sum(v for k, v in terms.items() if k != "electric_input")
+    terms["residual"] = e_in - out_sum
+    terms["relative_residual"] = (e_in - out_sum) / e_in
+    return terms

@@ -1,0 +1,66 @@
+"""The simulate command: files written, reloadable config, clear errors before any work."""
+import json
+from pathlib import Path
+
+import pytest
+
+from models import COLUMNS, TimeSeries, load_config
+from models.cli import main
+
+BASE = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
+
+
+def test_simulate_writes_timeseries_config_and_summary(tmp_path, capsys):
+    out = tmp_path / "run"
+    code = main(["simulate", str(BASE), "--set", "simulation.t_end=0.05", "--set", "drivetrain.c2=80",
+                 "--solver", "reference", "--out", str(out), "--quiet"])
+    assert code == 0
+    ts = TimeSeries.read_csv(out / "timeseries.csv")
+    assert len(ts) == 101 and ts.t[-1] == pytest.approx(0.05)
+    header = (out / "timeseries.csv").read_text().splitlines()[0]
+    assert tuple(header.split(",")) == COLUMNS
+    again = load_config(out / "config.toml")
+    assert again.drivetrain.c2 == 80.0 and again.simulation.t_end == 0.05
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("P_el_kW", "E_el_kWs", "wall_time_s", "solver", "steps"):
+        assert key in summary
+    assert summary["steps"] == 500 and summary["solver"] == "reference"
+    assert summary["P_el_kW"] == pytest.approx(summary["E_el_kWs"] / 0.05)
+    assert "P_el" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--set", "drivetrain.k_2=1e7"], "did you mean drivetrain.k2"),
+    (["--set", "simulation.h=2"], "simulation.h = 2"),
+    (["--set", "k2"], "section.key=value"),
+])
+def test_bad_input_exits_2_with_message_before_work(tmp_path, capsys, argv, words):
+    out = tmp_path / "run"
+    assert main(["simulate", str(BASE), "--out", str(out), *argv]) == 2
+    assert words in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_unknown_solver_is_refused(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["simulate", str(BASE), "--solver", "euler"])
+    assert info.value.code == 2
+    assert "euler" in capsys.readouterr().err
+
+
+def test_unwritable_output_folder(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["simulate", str(BASE), "--out", str(blocker / "sub")]) == 2
+    assert "cannot write" in capsys.readouterr().err
+
+
+def test_diverged_run_keeps_partial_results(tmp_path, capsys):
+    out = tmp_path / "run"
+    code = main(["simulate", str(BASE), "--set", "simulation.h=5e-3", "--set", "simulation.output_dt=5e-3",
+                 "--out", str(out), "--quiet"])
+    assert code == 1
+    assert "diverged at t =" in capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "diverged"
+    assert len(TimeSeries.read_csv(out / "timeseries.csv")) > 1

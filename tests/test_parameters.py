@@ -1,0 +1,116 @@
+"""Every bad input is refused with a message naming the key, the value and what is allowed."""
+import pytest
+
+from models import ConfigError, DriveParameters, from_dict, loads_config
+from models.parameters import load_config
+
+
+def refuse(data, *words):
+    with pytest.raises(ConfigError) as info:
+        from_dict(data)
+    msg = str(info.value)
+    for w in words:
+        assert w in msg, msg
+    return msg
+
+
+def test_defaults_are_the_papers_values(base):
+    d, m, w = base.drivetrain, base.motor, base.wheelset
+    assert (d.I_s, d.I_z, d.I_g, d.I_kl, d.I_kr) == (2.1, 20.2, 43.0, 78.0, 78.0)
+    assert (d.k1, d.c1, d.k2, d.k3, d.c2, d.c3, d.chi) == (3e6, 100.0, 6.9e7, 6.9e7, 50.0, 50.0, 0.16)
+    assert (m.Rs, m.Rr, m.Lm, m.Ls, m.Lr, m.pole_pairs, m.U, m.f_supply) == \
+        (0.288, 0.158, 0.0412, 0.0425, 0.0418, 4, 3000.0, 60.0)
+    assert (w.Q, w.m) == (40e3, 1500.0)
+    assert base.normal_force == pytest.approx(40e3 + 750 * 9.81)
+
+
+def test_s0_sets_vehicle_speed():
+    p = from_dict({"track": {"s0": 0.25}, "wheelset": {"r": 0.5}})
+    # V = r·χ·ω_e/p / (1 + s0) = 0.5·0.16·(2π·60/4)/1.25
+    assert p.V == pytest.approx(0.5 * 0.16 * 94.24777960769379 / 1.25, rel=1e-14)
+    q = from_dict({"track": {"V": 6.0}})
+    assert q.V == 6.0 and q.track.s0 is None
+
+
+def test_unknown_key_names_nearest_valid_name():
+    msg = refuse({"drivetrain": {"k_2": 1e7}}, "drivetrain.k_2", "10000000.0", "k2")
+    assert "did you mean drivetrain.k2" in msg
+    refuse({"motr": {"Rs": 1.0}}, "[motr]", "[motor]")
+    refuse({"simulation": {"tend": 1.0}}, "simulation.tend", "t_end")
+
+
+@pytest.mark.parametrize("section, key", [
+    ("drivetrain", "I_s"), ("drivetrain", "I_kl"), ("drivetrain", "k1"), ("drivetrain", "k2"),
+    ("motor", "Rs"), ("motor", "Rr"), ("motor", "Ls"), ("motor", "Lm"),
+    ("wheelset", "r"), ("track", "V"), ("simulation", "h"), ("simulation", "t_end"),
+])
+@pytest.mark.parametrize("value", [0.0, -1.0])
+def test_zero_or_negative_values_are_refused(section, key, value):
+    data = {section: {key: value}}
+    if section == "track":
+        data[section]["s0"] = None
+    refuse(data, f"{section}.{key}", repr(value), "> 0")
+
+
+@pytest.mark.parametrize("section, key", [("drivetrain", "I_g"), ("motor", "Rr"), ("wheelset", "r"),
+                                          ("simulation", "h")])
+def test_missing_value_is_refused(section, key):
+    refuse({section: {key: None}}, f"{section}.{key}", "missing")
+
+
+def test_inductance_matrix_not_positive_definite():
+    refuse({"motor": {"Ls": 0.03, "Lr": 0.03}}, "not positive definite", "Ls=0.03")
+
+
+def test_step_not_below_duration():
+    refuse({"simulation": {"h": 0.5, "t_end": 0.5, "output_dt": 0.5}}, "simulation.h = 0.5", "t_end = 0.5")
+
+
+def test_V_and_s0_together():
+    refuse({"track": {"V": 5.0, "s0": 0.2}}, "track.V = 5.0", "track.s0 = 0.2", "not both")
+
+
+def test_speed_override_replaces_the_files_choice_but_both_overrides_conflict():
+    text = '[track]\ns0 = 0.2\n'
+    assert loads_config(text, ["track.V=6.5"]).V == 6.5
+    with pytest.raises(ConfigError, match="together"):
+        loads_config(text, ["track.V=6.5", "track.s0=0.1"])
+
+
+def test_output_step_must_be_whole_multiple_of_h():
+    refuse({"simulation": {"output_dt": 2.5e-4}}, "simulation.output_dt", "whole multiple")
+
+
+def test_unknown_solver_and_adhesion():
+    refuse({"simulation": {"solver": "rk45"}}, "rk45", "reference", "exudyn-rk4")
+    refuse({"track": {"adhesion": "dri"}}, "'dri'", "did you mean 'dry'")
+    refuse({"track": {"adhesion": {"a": 1, "b": 2}}}, "track.adhesion", "b_c")
+    refuse({"track": {"adhesion": {"mu0": 0.5, "A": 0.4, "B": 0.6, "kA": 0.2, "kS": 0.5}}}, "kS <= kA")
+
+
+def test_wrong_type_is_refused():
+    refuse({"drivetrain": {"k2": "stiff"}}, "drivetrain.k2 = 'stiff'", "number")
+    refuse({"motor": {"pole_pairs": 2.5}}, "motor.pole_pairs = 2.5", "integer")
+
+
+def test_bad_set_syntax():
+    with pytest.raises(ConfigError, match="section.key=value"):
+        loads_config("", ["k2=1e7"])
+
+
+def test_resolved_config_round_trips(tmp_path):
+    p = from_dict({"track": {"adhesion": {"a": -1.0, "b_c": 90.0, "d": 1.7, "e": 0.7, "f": -7.0}, "V": 5.5},
+                   "drivetrain": {"k2": 2e7, "k3": 2e7}, "simulation": {"t_end": 0.3}})
+    path = tmp_path / "config.toml"
+    path.write_text(p.to_toml())
+    assert load_config(path) == p
+    assert loads_config(DriveParameters().to_toml()) == DriveParameters()
+
+
+def test_unreadable_config_file(tmp_path):
+    with pytest.raises(ConfigError, match="cannot be read"):
+        load_config(tmp_path / "nope.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[motor\nRs = 1")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(bad)
