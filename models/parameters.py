@@ -28,6 +28,7 @@ from .adhesion import ADHESION_NAMES, EQ4_SETS, POLACH_SETS, Eq4Law, PolachLaw
 
 G_ACCEL = 9.81  # m/s², gravitational acceleration used in Eq. (2)
 SOLVERS = ("reference", "exudyn-rk4", "exudyn-implicit")
+INITIAL_CURRENTS = ("zero", "steady-state")
 
 
 class ConfigError(ValueError):
@@ -139,14 +140,19 @@ class Initial:
     """Initial state (issue 2): all angles 0 except φ3 = +twist0/2, φ4 = −twist0/2; rotor and pinion
     at synchronous speed ω_e/p; wheels at χ·ω_e/p; all currents 0.
 
-    ======  ====  =======  =========================================================================
-    name    unit  default  description and source
-    ======  ====  =======  =========================================================================
-    twist0  rad   1e-4     initial wheel-to-wheel twist φ3 − φ4 that seeds the axle mode: assumed
-    ======  ====  =======  =========================================================================
+    ========  ====  ========  =======================================================================
+    name      unit  default   description and source
+    ========  ====  ========  =======================================================================
+    twist0    rad   1e-4      initial wheel-to-wheel twist φ3 − φ4 that seeds the axle mode: assumed
+    currents  –     "zero"    "zero": the motor is switched on to the line at t = 0 (a
+                              direct-on-line transient); "steady-state": the currents start at the
+                              equivalent-circuit steady state of the initial (synchronous) rotor
+                              speed, i.e. the machine is already magnetised
+    ========  ====  ========  =======================================================================
     """
 
     twist0: float = 1.0e-4
+    currents: str = "zero"
 
 
 SECTIONS = {"motor": InductionMotor, "drivetrain": Drivetrain, "wheelset": Wheelset, "track": Track,
@@ -182,6 +188,12 @@ class DriveParameters:
     def omega_wheel_nominal(self) -> float:
         """Wheel speed at synchronous motor speed, χ·ω_e/p [rad/s]."""
         return self.drivetrain.chi * self.motor.omega_sync
+
+    def initial_currents(self) -> tuple:
+        """(i_s_alpha, i_s_beta, i_r_d, i_r_q) at t = 0 [A], from ``initial.currents``."""
+        if self.initial.currents == "steady-state":
+            return self.motor.steady_state_currents(self.motor.omega_sync, 0.0)
+        return (0.0, 0.0, 0.0, 0.0)
 
     @property
     def V(self) -> float:
@@ -300,6 +312,10 @@ def _check_type(section, key, value, cls):
         if value not in SOLVERS:
             raise ConfigError(f"{where}: unknown solver; allowed: {', '.join(SOLVERS)}")
         return
+    if key == "currents":
+        if value not in INITIAL_CURRENTS:
+            raise ConfigError(f"{where}: allowed: {', '.join(map(repr, INITIAL_CURRENTS))}")
+        return
     if key == "pole_pairs":
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where}: must be an integer >= 1")
@@ -404,6 +420,8 @@ def _validate(p: DriveParameters):
                           f"simulation.h = {s.h!r}")
     if s.solver not in SOLVERS:
         raise ConfigError(f"simulation.solver = {s.solver!r}: unknown solver; allowed: {', '.join(SOLVERS)}")
+    if p.initial.currents not in INITIAL_CURRENTS:
+        raise ConfigError(f"initial.currents = {p.initial.currents!r}: allowed: {', '.join(map(repr, INITIAL_CURRENTS))}")
     if not math.isfinite(p.initial.twist0):
         raise ConfigError(f"initial.twist0 = {p.initial.twist0!r}: must be a finite number [rad]")
 

@@ -58,6 +58,7 @@ def initial_state(params):
     y[5] = w_sync
     y[6] = params.drivetrain.chi * w_sync
     y[7] = params.drivetrain.chi * w_sync
+    y[8:12] = params.initial_currents()
     return y
 
 

@@ -1,0 +1,425 @@
+"""The wheelset drive as Exudyn multibody items, and the two Exudyn solvers.
+
+:func:`add_drive` adds the drive to a user's ``exu.MainSystem`` and returns :class:`DriveItems`, the
+indices a user needs to connect it to a larger model. It does not assemble and does not solve:
+add, then ``mbs.Assemble()``, then solve, as in any Exudyn script::
+
+    SC = exu.SystemContainer(); mbs = SC.AddSystem()
+    drive = add_drive(mbs, params, gear="reduced")       # "reduced" for RK44, "constraint" for implicit
+    mbs.Assemble()
+    mbs.SolveDynamic(settings, solverType=exu.DynamicSolverType.RK44)
+
+The drive reads like the diagram of Fig. 1:
+
+- five inertias, ``Node1D`` + ``ObjectRotationalMass1D``: rotor (I_s), pinion (I_z), gear (I_g), left wheel
+  (I_kl), right wheel (I_kr);
+- the disc clutch (k1, c1) between rotor and pinion, an ``ObjectConnectorCoordinateSpringDamper``;
+- the gear mesh, gear angle = χ·pinion angle, in one of two forms:
+
+  * ``gear="constraint"``: the gear has its own node, tied to the pinion by an
+    ``ObjectConnectorCoordinate`` with ``factor1 = χ``; the axle halves are coordinate spring-dampers
+    from the gear to each wheel. Exudyn's implicit solvers handle this; its explicit ones refuse a
+    two-node coordinate constraint.
+  * ``gear="reduced"``: the gear's inertia χ²·I_g sits on the pinion node (a second
+    ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an
+    ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``. This is the form for
+    explicit solvers (RK44).
+
+- the four motor currents (plus the running electric energy ∫p_el dt of Eq. 7) as one
+  ``NodeGenericODE1`` with an ``ObjectGenericODE1`` whose Python right-hand side reads the rotor speed;
+- the motor torque (Eq. 6) on the rotor and the creep torques r·μ(s)·N (Eqs. 2–4) on the wheels as
+  ``LoadCoordinate`` user functions;
+- sensors for every column of the time series.
+
+**Where the vehicle speed enters.** By default V is the constant of the parameters (an infinitely heavy
+vehicle). Pass ``vehicle_node=`` a ``Node1D`` whose velocity is the vehicle speed [m/s], and the creep
+reads V from it and the builder applies the traction force Σμ·N to that node (see
+``runs/example_vehicle_mass.py``).
+
+Speed notes: Exudyn's explicit RK44 evaluates, per stage, the ODE1 right-hand sides before the ODE2
+loads. The motor's ODE1 function therefore computes the torque from the stage's currents and leaves it
+for the rotor load, which saves one ``GetNodeOutput`` per stage; the rotor load checks the stage time
+and falls back to reading the currents if that order ever changes. The cross-check tests against the
+reference model (1e-6) would catch any inconsistency.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import exudyn as exu
+import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSystem, ... to MainSystem)
+from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, NodeGenericODE1,
+                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
+                                  ObjectConnectorCoordinateSpringDamperExt, ObjectGenericODE1,
+                                  ObjectRotationalMass1D, SensorLoad, SensorNode, SensorUserFunction)
+
+from electric.motor import park_didt, park_power, park_torque
+
+from .adhesion import law_mu
+from .reference import CURRENT_LIMIT, OMEGA_LIMIT
+from .timeseries import COLUMNS, INDEX, TimeSeries
+
+OVT = exu.OutputVariableType
+GEAR_FORMS = ("reduced", "constraint")
+#: The ODE1 node's coordinates.
+MOTOR_COORDINATES = ("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q", "E_el")
+
+
+class _Diverged(Exception):
+    def __init__(self, name, t, value):
+        super().__init__(f"{name} = {value!r} at t = {t:.6g} s")
+        self.name, self.t, self.value = name, t, value
+
+
+@dataclass
+class DriveItems:
+    """Indices of the drive's Exudyn items, keyed by the physical part.
+
+    ``nodes``: rotor, pinion, gear (``None`` in the reduced form), wheel_l, wheel_r, motor (the ODE1
+    node: i_s_alpha, i_s_beta, i_r_d, i_r_q, E_el). ``markers``: coordinate markers of the five inertias
+    (gear is ``None`` in the reduced form) — attach further items to these. ``objects``: rotor, pinion,
+    gear, wheel_l, wheel_r, clutch, axle_l, axle_r, gear_mesh (``None`` in the reduced form), motor.
+    ``loads``: motor_torque, creep_l, creep_r (and traction on a vehicle node). ``sensors``: one per
+    time-series column that Exudyn measures (see :data:`models.timeseries.COLUMNS`).
+    """
+
+    gear: str
+    nodes: dict = field(default_factory=dict)
+    markers: dict = field(default_factory=dict)
+    objects: dict = field(default_factory=dict)
+    loads: dict = field(default_factory=dict)
+    sensors: dict = field(default_factory=dict)
+    vehicle_node: object = None
+
+    @property
+    def ode2_nodes(self):
+        """The drive's Node1D nodes in the order rotor, pinion, [gear,] wheel_l, wheel_r."""
+        names = ("rotor", "pinion", "gear", "wheel_l", "wheel_r")
+        return [self.nodes[n] for n in names if self.nodes.get(n) is not None]
+
+
+def add_drive(mbs, params, gear="reduced", vehicle_node=None, sensors=True, progress=None) -> DriveItems:
+    """Add the drive of ``params`` to ``mbs``; return the item indices. No assembly, no solve.
+
+    ``gear``: ``"reduced"`` (explicit solvers) or ``"constraint"`` (implicit solvers), see module doc.
+    ``vehicle_node``: optional ``Node1D`` whose velocity is the vehicle speed V [m/s]; the creep then
+    uses it and the traction force acts on it. ``sensors``: add the time-series sensors (stored in
+    memory). ``progress``: optional callable ``progress(t)`` called at each sensor write.
+    """
+    if gear not in GEAR_FORMS:
+        raise ValueError(f"gear = {gear!r}: allowed: {', '.join(GEAR_FORMS)}")
+    d = params.drivetrain
+    chi = d.chi
+    w_sync = params.motor.omega_sync
+    tw = params.initial.twist0
+    items = DriveItems(gear=gear, vehicle_node=vehicle_node)
+
+    def inertia(name, J, phi0, omega0, node=None):
+        if node is None:
+            node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[phi0],
+                                      initialVelocities=[omega0], name=name))
+            items.nodes[name] = node
+            items.markers[name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+        items.objects[name] = mbs.AddObject(ObjectRotationalMass1D(nodeNumber=node, inertia=J, name=name))
+        return node
+
+    n_rotor = inertia("rotor", d.I_s, 0.0, w_sync)
+    n_pinion = inertia("pinion", d.I_z, 0.0, w_sync)
+    if gear == "constraint":
+        inertia("gear", d.I_g, 0.0, chi * w_sync)
+    else:
+        inertia("gear", chi * chi * d.I_g, 0.0, 0.0, node=n_pinion)  # gear inertia reflected to the pinion
+        items.nodes["gear"] = None
+        items.markers["gear"] = None
+    n_wheel_l = inertia("wheel_l", d.I_kl, 0.5 * tw, chi * w_sync)
+    n_wheel_r = inertia("wheel_r", d.I_kr, -0.5 * tw, chi * w_sync)
+    m = items.markers
+
+    items.objects["clutch"] = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[m["rotor"], m["pinion"]], stiffness=d.k1, damping=d.c1, name="clutch"))
+    for side, k, c in (("l", d.k2, d.c2), ("r", d.k3, d.c3)):
+        wheel = m["wheel_" + side]
+        if gear == "constraint":
+            obj = ObjectConnectorCoordinateSpringDamper(markerNumbers=[m["gear"], wheel], stiffness=k,
+                                                        damping=c, name="axle_" + side)
+        else:  # force on q_wheel − χ·q_pinion; generalized forces scale with the same factors
+            obj = ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], wheel], stiffness=k,
+                                                           damping=c, factor0=chi, factor1=1.0,
+                                                           name="axle_" + side)
+        items.objects["axle_" + side] = mbs.AddObject(obj)
+    if gear == "constraint":  # q_gear = χ·q_pinion
+        items.objects["gear_mesh"] = mbs.AddObject(ObjectConnectorCoordinate(
+            markerNumbers=[m["gear"], m["pinion"]], factor1=chi, name="gear_mesh"))
+    else:
+        items.objects["gear_mesh"] = None
+
+    _add_motor(mbs, params, items, n_rotor)
+    _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node)
+    if sensors:
+        _add_sensors(mbs, params, items, progress)
+    return items
+
+
+def _add_motor(mbs, params, items, n_rotor):
+    km = params.motor.k
+    u_amp, omega_e = km[6], km[7]
+    get = mbs.GetNodeOutput
+    velocity = OVT.Coordinates_t
+    cos, sin = math.cos, math.sin
+    # the torque of the last ODE1 evaluation, for the rotor load of the same stage: [t, T]
+    cache = [math.nan, 0.0]
+
+    n_motor = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0] * 5,
+                                          initialCoordinates=list(params.initial_currents()) + [0.0],
+                                          numberOfODE1Coordinates=5, name="motor"))
+    items.nodes["motor"] = n_motor
+
+    def motor_rhs(mbs, t, itemNumber, q):
+        """Eq. (5) for di/dt, and dE/dt = p_el (Eq. 7); leaves Eq. (6)'s torque for the rotor load."""
+        omega = get(n_rotor, velocity)
+        ia, ib, ird, irq = q[0], q[1], q[2], q[3]
+        if not abs(omega) < OMEGA_LIMIT:  # also catches NaN
+            raise _Diverged("omega_motor", t, omega)
+        if not abs(ia) + abs(ib) + abs(ird) + abs(irq) < CURRENT_LIMIT:
+            raise _Diverged("motor currents (i_s_alpha, i_s_beta, i_r_d, i_r_q)", t, (ia, ib, ird, irq))
+        we_t = omega_e * t
+        ua = u_amp * cos(we_t)
+        ub = u_amp * sin(we_t)
+        d0, d1, d2, d3 = park_didt(ua, ub, ia, ib, ird, irq, omega, km)
+        cache[0] = t
+        cache[1] = park_torque(ia, ib, ird, irq, km)
+        return [d0, d1, d2, d3, park_power(ua, ub, ia, ib)]
+
+    items.objects["motor"] = mbs.AddObject(ObjectGenericODE1(nodeNumbers=[n_motor], rhsUserFunction=motor_rhs,
+                                                             name="motor"))
+
+    def motor_torque(mbs, t, load):
+        if t == cache[0]:
+            return cache[1]
+        ia, ib, ird, irq = get(n_motor, OVT.Coordinates).tolist()[:4]
+        return park_torque(ia, ib, ird, irq, km)
+
+    items.loads["motor_torque"] = mbs.AddLoad(LoadCoordinate(markerNumber=items.markers["rotor"], load=0.0,
+                                                             loadUserFunction=motor_torque, name="motor_torque"))
+
+
+def _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node):
+    r = params.wheelset.r
+    N = params.normal_force
+    rN = r * N
+    law = params.adhesion_law()
+    kind, cl = law.kind, law.coefficients
+    get = mbs.GetNodeOutput
+    velocity = OVT.Coordinates_t
+    V_const = params.V
+
+    def creep_load(node, name):
+        def creep(mbs, t, load):
+            """−r·μ(s)·N on the wheel, s = (r·ω − V)/V (Eqs. 2–4, MODEL-NOTES 5–6)."""
+            omega = get(node, velocity)
+            V = V_const if vehicle_node is None else get(vehicle_node, velocity)
+            if not abs(omega) < OMEGA_LIMIT:
+                raise _Diverged("omega_" + name, t, omega)
+            w_slip = r * omega - V
+            return -rN * law_mu(kind, w_slip / V, w_slip, cl)
+        return creep
+
+    for name, node in (("wheel_l", n_wheel_l), ("wheel_r", n_wheel_r)):
+        side = name[-1]
+        items.loads["creep_" + side] = mbs.AddLoad(LoadCoordinate(
+            markerNumber=items.markers[name], load=0.0, loadUserFunction=creep_load(node, name),
+            name="creep_" + side))
+
+    if vehicle_node is not None:
+        m_vehicle = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=vehicle_node, coordinate=0))
+        items.markers["vehicle"] = m_vehicle
+
+        def traction(mbs, t, load):
+            """Σ μ·N pushes the vehicle: the reaction of the two creep torques divided by r."""
+            V = get(vehicle_node, velocity)
+            total = 0.0
+            for node in (n_wheel_l, n_wheel_r):
+                w_slip = r * get(node, velocity) - V
+                total += law_mu(kind, w_slip / V, w_slip, cl)
+            return N * total
+
+        items.loads["traction"] = mbs.AddLoad(LoadCoordinate(markerNumber=m_vehicle, load=0.0,
+                                                             loadUserFunction=traction, name="traction"))
+
+
+def _add_sensors(mbs, params, items, progress):
+    def node_sensor(node, ovt, name):
+        return mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=ovt, storeInternal=True,
+                                        writeToFile=False, name=name))
+
+    s = items.sensors
+    for part, col in (("rotor", "motor"), ("pinion", "pinion"), ("wheel_l", "wheel_l"), ("wheel_r", "wheel_r")):
+        s["phi_" + col] = node_sensor(items.nodes[part], OVT.Coordinates, "phi_" + col)
+        s["omega_" + col] = node_sensor(items.nodes[part], OVT.Coordinates_t, "omega_" + col)
+    s["motor"] = node_sensor(items.nodes["motor"], OVT.Coordinates, "motor_coordinates")
+    s["T_creep_l"] = mbs.AddSensor(SensorLoad(loadNumber=items.loads["creep_l"], storeInternal=True,
+                                              writeToFile=False, name="creep_load_l"))
+    s["T_creep_r"] = mbs.AddSensor(SensorLoad(loadNumber=items.loads["creep_r"], storeInternal=True,
+                                              writeToFile=False, name="creep_load_r"))
+
+    km = params.motor.k
+    r = params.wheelset.r
+    V_const = params.V
+    vehicle_node = items.vehicle_node
+    value = mbs.GetSensorValues
+
+    def twist(mbs, t, sensorNumbers, factors, configuration):
+        if progress is not None:
+            progress(t)
+        return [value(sensorNumbers[0]) - value(sensorNumbers[1])]
+
+    def torque_and_power(mbs, t, sensorNumbers, factors, configuration):
+        ia, ib, ird, irq = value(sensorNumbers[0]).tolist()[:4]
+        we_t = km[7] * t
+        return [park_torque(ia, ib, ird, irq, km),
+                park_power(km[6] * math.cos(we_t), km[6] * math.sin(we_t), ia, ib)]
+
+    def slip(mbs, t, sensorNumbers, factors, configuration):
+        V = V_const if vehicle_node is None else mbs.GetNodeOutput(vehicle_node, OVT.Coordinates_t)
+        return [(r * value(sensorNumbers[0]) - V) / V, (r * value(sensorNumbers[1]) - V) / V]
+
+    def uf_sensor(sources, function, name):
+        return mbs.AddSensor(SensorUserFunction(sensorNumbers=sources, factors=[], sensorUserFunction=function,
+                                                storeInternal=True, writeToFile=False, name=name))
+
+    s["twist"] = uf_sensor([s["phi_wheel_l"], s["phi_wheel_r"]], twist, "twist")
+    s["T_motor_p_el"] = uf_sensor([s["motor"]], torque_and_power, "T_motor_p_el")
+    s["slip"] = uf_sensor([s["omega_wheel_l"], s["omega_wheel_r"]], slip, "slip")
+
+
+def timeseries_from_sensors(mbs, items) -> tuple[TimeSeries, float]:
+    """The time series (one format for every solver) from the drive's sensors, and ∫p_el dt [J]."""
+    s = items.sensors
+
+    def data(name):  # rows [t, values...]
+        return np.atleast_2d(np.asarray(mbs.GetSensorStoredData(s[name]), dtype=float))
+
+    first = data("phi_motor")
+    n = first.shape[0]
+    out = np.empty((n, len(COLUMNS)))
+    out[:, 0] = first[:, 0]
+    for col in ("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r",
+                "omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r", "twist"):
+        out[:, INDEX[col]] = data(col)[:n, 1]
+    motor = data("motor")[:n]
+    out[:, INDEX["i_s_alpha"]:INDEX["i_r_q"] + 1] = motor[:, 1:5]
+    tp = data("T_motor_p_el")[:n]
+    out[:, INDEX["T_motor"]] = tp[:, 1]
+    out[:, INDEX["p_el"]] = tp[:, 2]
+    out[:, INDEX["T_creep_l"]] = -data("T_creep_l")[:n, 1]  # the load is the retarding torque
+    out[:, INDEX["T_creep_r"]] = -data("T_creep_r")[:n, 1]
+    sl = data("slip")[:n]
+    out[:, INDEX["slip_l"]] = sl[:, 1]
+    out[:, INDEX["slip_r"]] = sl[:, 2]
+    E_el = float(motor[-1, 5]) if n else 0.0
+    return TimeSeries(out), E_el
+
+
+# ----------------------------------------------------------------------------------------------
+# Linearized mechanics
+# ----------------------------------------------------------------------------------------------
+def reduction_matrix(items, chi):
+    """T with q_nodes = T·(φ1, φ2, φ3, φ4) for the drive's ODE2 nodes (5 in the constraint form)."""
+    if items.gear == "constraint":
+        T = np.zeros((5, 4))
+        T[0, 0] = T[1, 1] = T[3, 2] = T[4, 3] = 1.0
+        T[2, 1] = chi
+        return T
+    return np.eye(4)
+
+
+def settings_for(items):
+    """Simulation settings that make Exudyn's own linearization of this drive exact: the Ext
+    spring-damper's analytic Jacobian ignores its factors, so the reduced form needs numerical
+    differentiation of connectors."""
+    ss = exu.SimulationSettings()
+    if items.gear == "reduced":
+        ss.staticSolver.newton.numericalDifferentiation.forODE2Connectors = True
+        ss.timeIntegration.newton.numericalDifferentiation.forODE2Connectors = True
+    return ss
+
+
+def linearized_mechanics(mbs, items, params):
+    """Exudyn's mass, stiffness and damping matrices of the drive (``ComputeLinearizedSystem``),
+    reduced to (φ1, φ2, φ3, φ4). User-function loads (motor, creep) are not part of it. The system must
+    be assembled and contain only this drive's ODE2 nodes."""
+    M, K, D = mbs.ComputeLinearizedSystem(settings_for(items))
+    T = reduction_matrix(items, params.drivetrain.chi)
+    return T.T @ M @ T, T.T @ K @ T, T.T @ D @ T
+
+
+# ----------------------------------------------------------------------------------------------
+# Solvers
+# ----------------------------------------------------------------------------------------------
+SOLVER_FORMS = {"exudyn-rk4": ("reduced", exu.DynamicSolverType.RK44),
+                "exudyn-implicit": ("constraint", exu.DynamicSolverType.TrapezoidalIndex2)}
+
+
+def simulate(params, solver="exudyn-rk4", progress=True):
+    """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference."""
+    from .simulate import Progress, SimulationDiverged, SimulationResult, _steps
+
+    gear, solver_type = SOLVER_FORMS[solver]
+    sim = params.simulation
+    n_steps, stride = _steps(params)
+    bar = Progress(solver, sim.t_end, enabled=progress)
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    items = add_drive(mbs, params, gear=gear, progress=bar.update if progress else None)
+    mbs.Assemble()
+
+    ss = settings_for(items)
+    ti = ss.timeIntegration
+    ti.endTime = n_steps * sim.h
+    ti.numberOfSteps = n_steps
+    ti.initialStepSize = sim.h
+    ti.automaticStepSize = False
+    ti.verboseMode = 0
+    ti.explicit.computeEndOfStepAccelerations = False
+    ss.solution.file.write = False
+    ss.solution.sensors.writePeriod = stride * sim.h
+    ss.show.computationTime = False
+    if solver == "exudyn-implicit":
+        ti.newton.relativeTolerance = 1e-10
+        ti.newton.absoluteTolerance = 1e-10
+
+    t0 = time.perf_counter()
+    failure = None
+    try:
+        ok = mbs.SolveDynamic(ss, solverType=solver_type)
+        if not ok:
+            failure = "the solver reported failure (Newton did not converge)"
+    except exu.ExudynError as exc:
+        cause = exc.__cause__
+        failure = (f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
+                   if isinstance(cause, _Diverged) else f"{type(exc).__name__}: {exc}")
+    wall = time.perf_counter() - t0
+    bar.close()
+    ts, E_el = timeseries_from_sensors(mbs, items)
+    if failure is None and not np.all(np.isfinite(ts.data)):
+        failure = "non-finite values in the results"
+    steps = int(round(mbs.systemData.GetTime() / sim.h)) if failure else n_steps
+    result = SimulationResult(params, ts, solver, steps, wall, E_el)
+    if failure:
+        result.status = "diverged"
+        last = ts.t[-1] if len(ts) else 0.0
+        law = params.adhesion_law()
+        if solver == "exudyn-implicit" and len(ts) and law.mu(1e-12, 0.0) > 1e-3 \
+                and min(abs(ts["slip_l"][-1]), abs(ts["slip_r"][-1])) < 0.02:
+            failure += (f" (the creep was near zero, {ts['slip_l'][-1]:.3g} / {ts['slip_r'][-1]:.3g}: the "
+                        f"{law.name!r} law jumps from -{law.mu(1e-12, 0.0):.3g} to +{law.mu(1e-12, 0.0):.3g} at "
+                        f"zero creep, which Newton cannot pass; use exudyn-rk4 or reference, a Polach law, "
+                        f"or initial.currents = \"steady-state\" to avoid the direct-on-line transient)")
+        result.message = (f"{solver} run diverged: {failure}; {len(ts)} rows up to t = {last:.6g} s are kept")
+        raise SimulationDiverged(result.message, result)
+    return result
