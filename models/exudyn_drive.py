@@ -52,18 +52,21 @@ import numpy as np
 
 import exudyn as exu
 import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSystem, ... to MainSystem)
-from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, NodeGenericODE1,
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, NodeGenericODE1, NodePointGround,
                                   ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
                                   ObjectConnectorCoordinateSpringDamperExt, ObjectGenericODE1,
-                                  ObjectRotationalMass1D, SensorLoad, SensorNode, SensorUserFunction)
+                                  ObjectRotationalMass1D, SensorNode, SensorObject, SensorUserFunction)
 
 from electric.motor import park_didt, park_power, park_torque
 
-from .adhesion import law_mu
+from .adhesion import KIND_EQ4, law_mu
 from .reference import CURRENT_LIMIT, OMEGA_LIMIT
 from .timeseries import COLUMNS, INDEX, TimeSeries
 
 OVT = exu.OutputVariableType
+esym = exu.symbolic
+CREEP_FUNCTIONS = ("symbolic", "python")
 GEAR_FORMS = ("reduced", "constraint")
 #: The ODE1 node's coordinates.
 MOTOR_COORDINATES = ("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q", "E_el")
@@ -94,6 +97,7 @@ class DriveItems:
     loads: dict = field(default_factory=dict)
     sensors: dict = field(default_factory=dict)
     vehicle_node: object = None
+    symbolic: list = field(default_factory=list)  # keeps symbolic user functions alive
 
     @property
     def ode2_nodes(self):
@@ -102,16 +106,23 @@ class DriveItems:
         return [self.nodes[n] for n in names if self.nodes.get(n) is not None]
 
 
-def add_drive(mbs, params, gear="reduced", vehicle_node=None, sensors=True, progress=None) -> DriveItems:
+def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="symbolic", sensors=True,
+              progress=None) -> DriveItems:
     """Add the drive of ``params`` to ``mbs``; return the item indices. No assembly, no solve.
 
     ``gear``: ``"reduced"`` (explicit solvers) or ``"constraint"`` (implicit solvers), see module doc.
     ``vehicle_node``: optional ``Node1D`` whose velocity is the vehicle speed V [m/s]; the creep then
-    uses it and the traction force acts on it. ``sensors``: add the time-series sensors (stored in
-    memory). ``progress``: optional callable ``progress(t)`` called at each sensor write.
+    uses it and the traction force acts on it. ``creep_function``: ``"symbolic"`` (an Exudyn symbolic
+    user function, evaluated in C++; only with a constant V) or ``"python"``. ``sensors``: add the
+    time-series sensors (stored in memory). ``progress``: optional callable ``progress(t)`` called at
+    each sensor write.
     """
     if gear not in GEAR_FORMS:
         raise ValueError(f"gear = {gear!r}: allowed: {', '.join(GEAR_FORMS)}")
+    if creep_function not in CREEP_FUNCTIONS:
+        raise ValueError(f"creep_function = {creep_function!r}: allowed: {', '.join(CREEP_FUNCTIONS)}")
+    if vehicle_node is not None:
+        creep_function = "python"  # a symbolic function cannot read the vehicle node's speed
     d = params.drivetrain
     chi = d.chi
     w_sync = params.motor.omega_sync
@@ -158,7 +169,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, sensors=True, prog
         items.objects["gear_mesh"] = None
 
     _add_motor(mbs, params, items, n_rotor)
-    _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node)
+    _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node, creep_function)
     if sensors:
         _add_sensors(mbs, params, items, progress)
     return items
@@ -172,27 +183,45 @@ def _add_motor(mbs, params, items, n_rotor):
     cos, sin = math.cos, math.sin
     # the torque of the last ODE1 evaluation, for the rotor load of the same stage: [t, T]
     cache = [math.nan, 0.0]
+    last = [math.nan, None, None]  # the last evaluation: t, q, result
+    CURRENT_LIMIT2 = CURRENT_LIMIT * CURRENT_LIMIT
 
     n_motor = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0] * 5,
                                           initialCoordinates=list(params.initial_currents()) + [0.0],
                                           numberOfODE1Coordinates=5, name="motor"))
     items.nodes["motor"] = n_motor
 
+    Rs, Rr, p, M, Lrr, g_s, g_m, g_r = km[0], km[1], km[2], km[3], km[5], km[8], km[9], km[10]
+    pM = p * M
+
     def motor_rhs(mbs, t, itemNumber, q):
-        """Eq. (5) for di/dt, and dE/dt = p_el (Eq. 7); leaves Eq. (6)'s torque for the rotor load."""
+        """Eq. (5) for di/dt, and dE/dt = p_el (Eq. 7); leaves Eq. (6)'s torque for the rotor load.
+        The body is ``electric.motor.park_didt`` / ``park_torque`` / ``park_power`` written inline (three
+        Python calls fewer per evaluation); tests/test_exudyn.py checks it against them."""
+        if t == last[0] and q == last[1]:
+            return last[2]  # RK44 evaluates the end state of a step twice: once more as the next stage 1
         omega = get(n_rotor, velocity)
-        ia, ib, ird, irq = q[0], q[1], q[2], q[3]
-        if not abs(omega) < OMEGA_LIMIT:  # also catches NaN
+        ia, ib, ird, irq, _ = q
+        if not -OMEGA_LIMIT < omega < OMEGA_LIMIT:  # also catches NaN
             raise _Diverged("omega_motor", t, omega)
-        if not abs(ia) + abs(ib) + abs(ird) + abs(irq) < CURRENT_LIMIT:
+        if not ia * ia + ib * ib + ird * ird + irq * irq < CURRENT_LIMIT2:
             raise _Diverged("motor currents (i_s_alpha, i_s_beta, i_r_d, i_r_q)", t, (ia, ib, ird, irq))
         we_t = omega_e * t
         ua = u_amp * cos(we_t)
         ub = u_amp * sin(we_t)
-        d0, d1, d2, d3 = park_didt(ua, ub, ia, ib, ird, irq, omega, km)
+        p_omega = p * omega
+        r1 = ua - Rs * ia
+        r2 = ub - Rs * ib
+        r3 = -(M * p_omega * ib + Rr * ird + p_omega * Lrr * irq)
+        r4 = M * p_omega * ia + p_omega * Lrr * ird - Rr * irq
         cache[0] = t
-        cache[1] = park_torque(ia, ib, ird, irq, km)
-        return [d0, d1, d2, d3, park_power(ua, ub, ia, ib)]
+        cache[1] = pM * (ib * ird - ia * irq)
+        result = [g_s * r1 - g_m * r3, g_s * r2 - g_m * r4, g_r * r3 - g_m * r1, g_r * r4 - g_m * r2,
+                  ua * ia + ub * ib]
+        last[0] = t
+        last[1] = q
+        last[2] = result
+        return result
 
     items.objects["motor"] = mbs.AddObject(ObjectGenericODE1(nodeNumbers=[n_motor], rhsUserFunction=motor_rhs,
                                                              name="motor"))
@@ -207,48 +236,77 @@ def _add_motor(mbs, params, items, n_rotor):
                                                              loadUserFunction=motor_torque, name="motor_torque"))
 
 
-def _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node):
+def _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node, creep_function):
+    """Creep torques r·μ(s)·N (Eqs. 2–4, MODEL-NOTES 5–6) as coordinate spring-dampers whose force
+    user function is the adhesion law: from the rail (a ground coordinate) to each wheel, or, with a
+    vehicle node, from the vehicle to each wheel with factor 1/r, so that the reaction μ·N pushes the
+    vehicle. The connector's velocity argument gives the wheel's slip velocity without any
+    ``GetNodeOutput``."""
     r = params.wheelset.r
     N = params.normal_force
     rN = r * N
     law = params.adhesion_law()
     kind, cl = law.kind, law.coefficients
-    get = mbs.GetNodeOutput
-    velocity = OVT.Coordinates_t
     V_const = params.V
+    if vehicle_node is None:
+        n_rail = mbs.AddNode(NodePointGround(name="rail"))
+        items.nodes["rail"] = n_rail
+        items.markers["rail"] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_rail, coordinate=0))
+        if creep_function == "symbolic":
+            uf = _symbolic_creep(mbs, law, r, rN, V_const)
+            items.symbolic.append(uf)  # the expression tree must live as long as the system
+        else:
+            def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+                """+r·μ(s)·N: the connector applies it as −r·μ·N to the wheel; velocity = φ̇_wheel."""
+                w_slip = r * velocity - V_const
+                return rN * law_mu(kind, w_slip / V_const, w_slip, cl)
+        for side in ("l", "r"):
+            items.objects["creep_" + side] = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+                markerNumbers=[items.markers["rail"], items.markers["wheel_" + side]], stiffness=0.0,
+                damping=0.0, springForceUserFunction=uf, name="creep_" + side))
+        return
 
-    def creep_load(node, name):
-        def creep(mbs, t, load):
-            """−r·μ(s)·N on the wheel, s = (r·ω − V)/V (Eqs. 2–4, MODEL-NOTES 5–6)."""
-            omega = get(node, velocity)
-            V = V_const if vehicle_node is None else get(vehicle_node, velocity)
-            if not abs(omega) < OMEGA_LIMIT:
-                raise _Diverged("omega_" + name, t, omega)
-            w_slip = r * omega - V
-            return -rN * law_mu(kind, w_slip / V, w_slip, cl)
-        return creep
+    get = mbs.GetNodeOutput
+    velocity_t = OVT.Coordinates_t
+    items.markers["vehicle"] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=vehicle_node, coordinate=0))
 
-    for name, node in (("wheel_l", n_wheel_l), ("wheel_r", n_wheel_r)):
-        side = name[-1]
-        items.loads["creep_" + side] = mbs.AddLoad(LoadCoordinate(
-            markerNumber=items.markers[name], load=0.0, loadUserFunction=creep_load(node, name),
+    def uf_vehicle(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        """velocity = φ̇_wheel − V/r, so the slip velocity is r·velocity; V from the vehicle node."""
+        V = get(vehicle_node, velocity_t)
+        w_slip = r * velocity
+        return rN * law_mu(kind, w_slip / V, w_slip, cl)
+
+    for side in ("l", "r"):
+        items.objects["creep_" + side] = mbs.AddObject(ObjectConnectorCoordinateSpringDamperExt(
+            markerNumbers=[items.markers["vehicle"], items.markers["wheel_" + side]], stiffness=0.0,
+            damping=0.0, factor0=1.0 / r, factor1=1.0, springForceUserFunction=uf_vehicle,
             name="creep_" + side))
 
-    if vehicle_node is not None:
-        m_vehicle = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=vehicle_node, coordinate=0))
-        items.markers["vehicle"] = m_vehicle
 
-        def traction(mbs, t, load):
-            """Σ μ·N pushes the vehicle: the reaction of the two creep torques divided by r."""
-            V = get(vehicle_node, velocity)
-            total = 0.0
-            for node in (n_wheel_l, n_wheel_r):
-                w_slip = r * get(node, velocity) - V
-                total += law_mu(kind, w_slip / V, w_slip, cl)
-            return N * total
+def symbolic_mu(law, s, w):
+    """μ(s, w) of ``law`` as an Exudyn symbolic expression of the symbolic reals ``s`` and ``w``; the
+    same formulas as ``models.adhesion.eq4_mu`` / ``polach_mu`` (tests/test_exudyn.py checks them
+    against each other)."""
+    x = esym.abs(s)
+    c = law.coefficients
+    if law.kind == KIND_EQ4:
+        a, b_c, d, e, f = c
+        mu = 0.3 * (a + esym.exp(-x) + 0.5 * esym.tanh(b_c * x) + d * esym.atan(e * x) + esym.exp(f * x))
+    else:
+        mu0, A, B, kA, kS, stiffness = c
+        mu_w = mu0 * ((1.0 - A) * esym.exp(-B * esym.abs(w)) + A)
+        eps = stiffness * x / mu_w
+        ka_eps = kA * eps
+        mu = (2.0 / math.pi) * mu_w * (ka_eps / (1.0 + ka_eps * ka_eps) + esym.atan(kS * eps))
+    return esym.IfThenElse(s < 0.0, -mu, mu)
 
-        items.loads["traction"] = mbs.AddLoad(LoadCoordinate(markerNumber=m_vehicle, load=0.0,
-                                                             loadUserFunction=traction, name="traction"))
+
+def _symbolic_creep(mbs, law, r, rN, V):
+    def creep_force(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        w_slip = r * velocity - V
+        return rN * symbolic_mu(law, w_slip / V, w_slip)
+    return CreateSymbolicUserFunction(mbs, creep_force, "springForceUserFunction",
+                                      itemTypeName="ObjectConnectorCoordinateSpringDamper")
 
 
 def _add_sensors(mbs, params, items, progress):
@@ -261,10 +319,10 @@ def _add_sensors(mbs, params, items, progress):
         s["phi_" + col] = node_sensor(items.nodes[part], OVT.Coordinates, "phi_" + col)
         s["omega_" + col] = node_sensor(items.nodes[part], OVT.Coordinates_t, "omega_" + col)
     s["motor"] = node_sensor(items.nodes["motor"], OVT.Coordinates, "motor_coordinates")
-    s["T_creep_l"] = mbs.AddSensor(SensorLoad(loadNumber=items.loads["creep_l"], storeInternal=True,
-                                              writeToFile=False, name="creep_load_l"))
-    s["T_creep_r"] = mbs.AddSensor(SensorLoad(loadNumber=items.loads["creep_r"], storeInternal=True,
-                                              writeToFile=False, name="creep_load_r"))
+    for side in ("l", "r"):
+        s["T_creep_" + side] = mbs.AddSensor(SensorObject(
+            objectNumber=items.objects["creep_" + side], outputVariableType=OVT.Force, storeInternal=True,
+            writeToFile=False, name="T_creep_" + side))
 
     km = params.motor.k
     r = params.wheelset.r
@@ -272,7 +330,14 @@ def _add_sensors(mbs, params, items, progress):
     vehicle_node = items.vehicle_node
     value = mbs.GetSensorValues
 
+    n_wheel_l, n_wheel_r = items.nodes["wheel_l"], items.nodes["wheel_r"]
+
     def twist(mbs, t, sensorNumbers, factors, configuration):
+        # the creep functions may be symbolic and cannot stop a run: the wheels are checked here
+        for name, node in (("omega_wheel_l", n_wheel_l), ("omega_wheel_r", n_wheel_r)):
+            omega = mbs.GetNodeOutput(node, OVT.Coordinates_t)
+            if not abs(omega) < OMEGA_LIMIT:
+                raise _Diverged(name, t, omega)
         if progress is not None:
             progress(t)
         return [value(sensorNumbers[0]) - value(sensorNumbers[1])]
@@ -315,8 +380,8 @@ def timeseries_from_sensors(mbs, items) -> tuple[TimeSeries, float]:
     tp = data("T_motor_p_el")[:n]
     out[:, INDEX["T_motor"]] = tp[:, 1]
     out[:, INDEX["p_el"]] = tp[:, 2]
-    out[:, INDEX["T_creep_l"]] = -data("T_creep_l")[:n, 1]  # the load is the retarding torque
-    out[:, INDEX["T_creep_r"]] = -data("T_creep_r")[:n, 1]
+    out[:, INDEX["T_creep_l"]] = data("T_creep_l")[:n, 1]
+    out[:, INDEX["T_creep_r"]] = data("T_creep_r")[:n, 1]
     sl = data("slip")[:n]
     out[:, INDEX["slip_l"]] = sl[:, 1]
     out[:, INDEX["slip_r"]] = sl[:, 2]
@@ -348,11 +413,25 @@ def settings_for(items):
     return ss
 
 
-def linearized_mechanics(mbs, items, params):
+def linearized_mechanics(mbs, items, params, include_creep=False):
     """Exudyn's mass, stiffness and damping matrices of the drive (``ComputeLinearizedSystem``),
-    reduced to (φ1, φ2, φ3, φ4). User-function loads (motor, creep) are not part of it. The system must
-    be assembled and contain only this drive's ODE2 nodes."""
-    M, K, D = mbs.ComputeLinearizedSystem(settings_for(items))
+    reduced to (φ1, φ2, φ3, φ4), at the system's current state.
+
+    With ``include_creep=False`` the two creep connectors are switched off for the linearization (and
+    switched back on), so the result is the drivetrain of Eq. (1) alone. With ``include_creep=True`` the
+    damping matrix also holds the creep's slope, r²·N/V·dμ/ds on each wheel's diagonal. The motor (an
+    ODE1 system) is not part of it. The system must be assembled and contain only this drive's ODE2
+    nodes."""
+    creep = [items.objects["creep_l"], items.objects["creep_r"]]
+    if not include_creep:
+        for obj in creep:
+            mbs.SetObjectParameter(obj, "activeConnector", False)
+    try:
+        M, K, D = mbs.ComputeLinearizedSystem(settings_for(items))
+    finally:
+        if not include_creep:
+            for obj in creep:
+                mbs.SetObjectParameter(obj, "activeConnector", True)
     T = reduction_matrix(items, params.drivetrain.chi)
     return T.T @ M @ T, T.T @ K @ T, T.T @ D @ T
 
@@ -364,7 +443,7 @@ SOLVER_FORMS = {"exudyn-rk4": ("reduced", exu.DynamicSolverType.RK44),
                 "exudyn-implicit": ("constraint", exu.DynamicSolverType.TrapezoidalIndex2)}
 
 
-def simulate(params, solver="exudyn-rk4", progress=True):
+def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic"):
     """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference."""
     from .simulate import Progress, SimulationDiverged, SimulationResult, _steps
 
@@ -375,7 +454,8 @@ def simulate(params, solver="exudyn-rk4", progress=True):
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    items = add_drive(mbs, params, gear=gear, progress=bar.update if progress else None)
+    items = add_drive(mbs, params, gear=gear, creep_function=creep_function,
+                      progress=bar.update if progress else None)
     mbs.Assemble()
 
     ss = settings_for(items)

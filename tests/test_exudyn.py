@@ -119,3 +119,55 @@ def test_implicit_solver_reports_the_dry_law_jump():
     with pytest.raises(SimulationDiverged) as info:
         simulate(p, "exudyn-implicit", progress=False)
     assert "zero creep" in str(info.value)
+
+
+@pytest.mark.parametrize("gear", ["reduced", "constraint"])
+@pytest.mark.parametrize("adhesion", ["dry", "polach-dry"])
+def test_linearized_creep_damping_is_the_adhesion_slope(gear, adhesion):
+    """With the creep connectors included, Exudyn's damping matrix gains r²·N/V·dμ/ds on each wheel,
+    dμ/ds taken here by a central difference of the law at the initial creep s0."""
+    params = DriveParameters().replace(track=dict(adhesion=adhesion))
+    SC, mbs, items = _build(params, gear)
+    _, _, D = linearized_mechanics(mbs, items, params, include_creep=True)
+    _, _, C = matrices(params)
+    law, r, V, N = params.adhesion_law(), params.wheelset.r, params.V, params.normal_force
+    s0, ds = params.s0, 1e-6
+    dmu_ds = (law.mu(s0 + ds, (s0 + ds) * V) - law.mu(s0 - ds, (s0 - ds) * V)) / (2 * ds)
+    expected = r * r * N / V * dmu_ds
+    assert expected < -100  # the falling branch: negative damping
+    for j in (2, 3):
+        assert D[j, j] - C[j, j] == pytest.approx(expected, rel=1e-5)
+
+
+@pytest.mark.parametrize("adhesion", ["dry", "wet", "polach-dry", "polach-wet"])
+def test_symbolic_creep_law_equals_python_law(adhesion):
+    from models.exudyn_drive import esym, symbolic_mu
+    law = DriveParameters().replace(track=dict(adhesion=adhesion)).adhesion_law()
+    s_var, w_var = esym.Real("s", 0.0), esym.Real("w", 0.0)
+    expr = symbolic_mu(law, s_var, w_var)
+    for s in (-0.4, -0.05, -1e-3, 0.0, 1e-4, 0.01, 0.02, 0.2, 0.5, 1.0):
+        w = 5.78 * s
+        s_var.SetValue(s)
+        w_var.SetValue(w)
+        assert expr.Evaluate() == pytest.approx(law.mu(s, w), rel=1e-14, abs=1e-15)
+
+
+def test_python_and_symbolic_creep_give_the_same_run():
+    from models import exudyn_drive
+    p = DriveParameters().replace(simulation=dict(t_end=0.05))
+    a = exudyn_drive.simulate(p, progress=False, creep_function="symbolic").timeseries
+    b = exudyn_drive.simulate(p, progress=False, creep_function="python").timeseries
+    assert np.allclose(a.data, b.data, rtol=1e-12, atol=1e-9)
+
+
+def test_motor_user_function_equals_park_equations():
+    """The ODE1 right-hand side (written inline for speed) against electric.InductionMotor."""
+    p = DriveParameters()
+    SC, mbs, items = _build(p, "reduced")
+    rhs = mbs.GetObject(items.objects["motor"])["rhsUserFunction"]["function"]
+    motor = p.motor
+    omega = mbs.GetNodeOutput(items.nodes["rotor"], exu.OutputVariableType.Coordinates_t)
+    for t, q in ((0.0, [10.0, -20.0, 30.0, -40.0, 0.0]), (0.0123, [1500.0, 900.0, -1400.0, -800.0, 5.0])):
+        got = rhs(mbs, t, 0, list(q))
+        assert np.allclose(got[:4], motor.derivatives(t, q[:4], omega), rtol=1e-13)
+        assert got[4] == pytest.approx(motor.power(t, q[:4]), rel=1e-13)
