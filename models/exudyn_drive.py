@@ -270,7 +270,7 @@ def _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node, creep_fun
     velocity_t = OVT.Coordinates_t
     items.markers["vehicle"] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=vehicle_node, coordinate=0))
 
-    def uf_vehicle(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+    def uf_vehicle(mbs, t, itemNumber, displacement, velocity, *friction_parameters):
         """velocity = φ̇_wheel − V/r, so the slip velocity is r·velocity; V from the vehicle node."""
         V = get(vehicle_node, velocity_t)
         w_slip = r * velocity
