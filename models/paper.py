@@ -1,0 +1,388 @@
+"""The paper's numerical study as one command: Figs. 3–5, Table 3 and a report (``wheelset-drive paper``)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .adhesion import EQ4_DRY, EQ4_WET, POLACH_SETS, PolachLaw
+from .timeseries import UNITS, dominant_frequency, twist_amplitude
+
+#: Table 3 of the paper: energy consumed [kWs] per variant (the base case is in both rows).
+PAPER_STIFFNESS = (1e7, 2e7, 3.5e7, 6.9e7)
+PAPER_STIFFNESS_ENERGY = (62.35, 70.44, 76.65, 78.93)
+PAPER_DAMPING = (50.0, 100.0, 150.0, 200.0)
+PAPER_DAMPING_ENERGY = (78.93, 88.37, 88.59, 93.02)
+BASE_K, BASE_C = 6.9e7, 50.0
+
+
+def variant_name(kind, value):
+    return f"k2=k3={value:g}" if kind == "stiffness" else f"c2=c3={value:g}"
+
+
+def paper_variants():
+    """The seven distinct runs of Table 3 as ``(name, overrides)``; the base case is shared."""
+    out = []
+    for k in PAPER_STIFFNESS:
+        out.append((variant_name("stiffness", k), {"drivetrain": {"k2": k, "k3": k, "c2": BASE_C, "c3": BASE_C}}))
+    for c in PAPER_DAMPING:
+        if c == BASE_C:
+            continue
+        out.append((variant_name("damping", c), {"drivetrain": {"k2": BASE_K, "k3": BASE_K, "c2": c, "c3": c}}))
+    return out
+
+
+def row_names(kind):
+    """Variant names of one row of Table 3, in the paper's order (the base case resolves to its run)."""
+    if kind == "stiffness":
+        return [variant_name("stiffness", k) for k in PAPER_STIFFNESS]
+    return [variant_name("stiffness", BASE_K) if c == BASE_C else variant_name("damping", c) for c in PAPER_DAMPING]
+
+
+# ----------------------------------------------------------------------------------------------
+# Analysis
+# ----------------------------------------------------------------------------------------------
+def spectrum(ts, column, fraction=0.5):
+    """Amplitude spectrum (Exudyn's ComputeFFT) of ``column`` over the last ``fraction`` of the run."""
+    from exudyn.signalProcessing import ComputeFFT
+    n = len(ts)
+    start = int(n * (1.0 - fraction))
+    y = ts[column][start:]
+    freq, mag, _ = ComputeFFT(ts.t[start:], y - y.mean())
+    return freq, mag
+
+
+def current_magnitude(ts):
+    """|i_s| = √(i_α² + i_β²) [A], the stator current vector's length: constant in the electrical
+    steady state, so its oscillation shows the mechanical one directly."""
+    return np.hypot(ts["i_s_alpha"], ts["i_s_beta"])
+
+
+def analyse(outcome, params):
+    """Figures of one variant for the report."""
+    ts = outcome.result.timeseries
+    s = outcome.result.summary()
+    f_twist = dominant_frequency(ts, "twist")
+    mag = current_magnitude(ts)
+    half = len(ts) // 2
+    y = mag[half:] - mag[half:].mean()
+    t = ts.t[half:]
+    if y.size >= 8:
+        spec = np.abs(np.fft.rfft(y * np.hanning(y.size)))
+        freq = np.fft.rfftfreq(y.size, (t[-1] - t[0]) / (y.size - 1))
+        spec[freq < 5.0] = 0.0
+        f_current = float(freq[int(np.argmax(spec))])
+    else:
+        f_current = math.nan
+    twist0 = abs(params.initial.twist0)
+    seed = max(0.5 * twist0, float(np.abs(ts["twist"][: max(2, len(ts) // 50)]).max()))
+    return {
+        "name": outcome.name,
+        "k2": params.drivetrain.k2, "c2": params.drivetrain.c2,
+        "E_el_kWs": s["E_el_kWs"], "P_el_kW": s["P_el_kW"],
+        "twist_amplitude_rad": twist_amplitude(ts),
+        "twist_frequency_Hz": f_twist,
+        "axle_frequency_Hz": math.sqrt(params.drivetrain.k2 / params.drivetrain.I_kl) / (2 * math.pi),
+        "growth_factor": twist_amplitude(ts) / seed if seed > 0 else math.inf,
+        "current_magnitude_frequency_Hz": f_current,
+        "current_magnitude_oscillation_A": 0.5 * float(np.ptp(mag[-max(2, len(ts) // 5):])),
+        "slip_min": float(min(ts["slip_l"].min(), ts["slip_r"].min())),
+        "wall_time_s": s["wall_time_s"],
+    }
+
+
+def table3(rows):
+    """Table 3 rows: (kind, value, name, paper kWs, model E kWs, model P kW, relative difference)."""
+    by_name = {r["name"]: r for r in rows}
+    out = []
+    for kind, values, paper in (("stiffness", PAPER_STIFFNESS, PAPER_STIFFNESS_ENERGY),
+                                ("damping", PAPER_DAMPING, PAPER_DAMPING_ENERGY)):
+        for value, name, e_paper in zip(values, row_names(kind), paper):
+            r = by_name.get(name)
+            e = r["E_el_kWs"] if r else math.nan
+            out.append({"row": kind, "value": value, "variant": name, "paper_kWs": e_paper,
+                        "model_E_el_kWs": e, "model_P_el_kW": r["P_el_kW"] if r else math.nan,
+                        "relative_difference": (e - e_paper) / e_paper})
+    return out
+
+
+def table3_residual(table):
+    """RMS of the relative differences of Table 3's eight entries."""
+    d = np.array([row["relative_difference"] for row in table], dtype=float)
+    return float(np.sqrt(np.mean(d * d)))
+
+
+def _monotonic(values, sign):
+    d = np.diff(np.asarray(values, dtype=float))
+    return bool(np.all(sign * d > 0))
+
+
+def mechanical_modes(params):
+    """Undamped drivetrain eigenfrequencies [Hz] (hand-built I, K; motor and creep left out), with the
+    gear's share of each mode shape, to tell which modes the motor can feel."""
+    from .reference import matrices
+    I, K, _ = matrices(params)
+    Ih = np.diag(1 / np.sqrt(np.diag(I)))
+    lam, vec = np.linalg.eigh(Ih @ K @ Ih)
+    shapes = Ih @ vec
+    out = []
+    for j in np.argsort(lam):
+        if lam[j] <= 1e-6 * lam.max():
+            continue
+        shape = shapes[:, j] / np.abs(shapes[:, j]).max()
+        out.append((float(np.sqrt(lam[j]) / (2 * np.pi)), float(abs(shape[1]))))
+    return out
+
+
+def claims(rows, params=None):
+    """Each of the paper's qualitative claims: (claim, reproduced: bool, evidence)."""
+    by = {r["name"]: r for r in rows}
+    damp = [by.get(n) for n in row_names("damping")]
+    stiff = [by.get(n) for n in row_names("stiffness")]
+    out = []
+    if all(damp):
+        amps = [r["twist_amplitude_rad"] for r in damp]
+        freqs = [r["twist_frequency_Hz"] for r in damp]
+        spread = (max(freqs) - min(freqs)) / np.mean(freqs)
+        out.append(("The amplitude falls with damping while the dominant frequency stays",
+                    _monotonic(amps, -1) and spread < 0.02,
+                    "twist amplitude " + ", ".join(f"{a:.3g}" for a in amps) + " rad for c2 = c3 = "
+                    + ", ".join(f"{c:g}" for c in PAPER_DAMPING) + " Nms/rad; dominant frequency "
+                    + ", ".join(f"{f:.1f}" for f in freqs) + f" Hz (spread {100 * spread:.2f} %)"))
+        grow = [r["growth_factor"] for r in damp]
+        out.append(("Damping does not decide whether self-excitation occurs",
+                    all(g > 3 for g in grow),
+                    "twist grows from its seed by a factor " + ", ".join(f"{g:.3g}" for g in grow)
+                    + " for the four damping variants (self-excited: > 3)"))
+    if all(stiff):
+        amps = [r["twist_amplitude_rad"] for r in stiff]
+        freqs = [r["twist_frequency_Hz"] for r in stiff]
+        out.append(("The amplitude falls with stiffness while the dominant frequency rises",
+                    _monotonic(amps, -1) and _monotonic(freqs, +1),
+                    "twist amplitude " + ", ".join(f"{a:.3g}" for a in amps) + " rad and dominant frequency "
+                    + ", ".join(f"{f:.1f}" for f in freqs) + " Hz for k2 = k3 = "
+                    + ", ".join(f"{k:g}" for k in PAPER_STIFFNESS) + " Nm/rad (axle mode √(k2/I_kl)/2π = "
+                    + ", ".join(f"{r['axle_frequency_Hz']:.1f}" for r in stiff) + " Hz)"))
+    if all(stiff) and all(damp):
+        es = [r["E_el_kWs"] for r in stiff]
+        ed = [r["E_el_kWs"] for r in damp]
+        out.append(("The energy rises with stiffness and with damping",
+                    _monotonic(es, +1) and _monotonic(ed, +1),
+                    "E_el = " + ", ".join(f"{e:.2f}" for e in es) + " kWs over the stiffness row; "
+                    + ", ".join(f"{e:.2f}" for e in ed) + " kWs over the damping row"))
+    base = by.get(row_names("damping")[0])
+    if base:
+        fc, ft = base["current_magnitude_frequency_Hz"], base["twist_frequency_Hz"]
+        ok = any(abs(fc - m * ft) < 0.03 * m * ft for m in (1, 2)) and base["current_magnitude_oscillation_A"] > 0.1
+        evidence = (f"base case: the stator current magnitude ‖i_s‖ oscillates by "
+                    f"±{base['current_magnitude_oscillation_A']:.3g} A at {fc:.1f} Hz; the twist's dominant "
+                    f"frequency is {ft:.1f} Hz")
+        if params is not None:
+            modes = mechanical_modes(params.replace(drivetrain=dict(k2=BASE_K, k3=BASE_K, c2=BASE_C, c3=BASE_C)))
+            evidence += ("; undamped drivetrain modes " + ", ".join(f"{f:.1f} Hz (pinion share {g:.2f})" for f, g in modes)
+                         + ". With equal wheels the antisymmetric axle mode leaves pinion, gear and rotor at rest, "
+                         "so the motor feels it only through the creep's nonlinearity; the current shows the "
+                         "drivetrain modes that move the rotor")
+        out.append(("The stator current carries the torsional frequency, so it can monitor the vibration",
+                    ok, evidence))
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# Figures
+# ----------------------------------------------------------------------------------------------
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    plt.rcParams.update({"font.size": 9, "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 8,
+                         "figure.dpi": 150, "savefig.dpi": 150})
+    return plt
+
+
+def figure_adhesion(params, path):
+    """Fig. 3: μ(s) of Eq. (4), dry and wet (Table 1), with Polach's law beside them, s from 0 to 1."""
+    plt = _plt()
+    s = np.linspace(0.0, 1.0, 1001)
+    V = params.V
+    fig, ax = plt.subplots(figsize=(6.3, 3.6), constrained_layout=True)
+    ax.plot(s, [EQ4_DRY.mu(x) for x in s], "k-", label="Eq. (4), dry (Table 1)")
+    ax.plot(s, [EQ4_WET.mu(x) for x in s], "k--", label="Eq. (4), wet (Table 1)")
+    for name, style in (("polach-dry", "C3-"), ("polach-wet", "C3--")):
+        law = PolachLaw(**POLACH_SETS[name], Q=params.normal_force, name=name)
+        ax.plot(s, [law.mu(x, x * V) for x in s], style, label=f"Polach (2005), {name[7:]}, V = {V:.2f} m/s")
+    ax.axvline(params.s0, color="C0", lw=0.8, ls=":", label=f"nominal creep s0 = {params.s0:.3g}")
+    ax.set_xlabel("longitudinal creep s [–]")
+    ax.set_ylabel("traction coefficient μ [–]")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, None)
+    ax.legend(loc="lower right", ncol=1)
+    ax.set_title("Fig. 3: adhesion curves")
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def figure_variants(outcomes, kind, path, csv_path):
+    """Figs. 4 and 5: (a) twist time history, (b) stator current, (c)/(d) their amplitude spectra."""
+    plt = _plt()
+    fig, ax = plt.subplots(2, 2, figsize=(7.0, 5.6), constrained_layout=True)
+    label = {"stiffness": "k2 = k3 = {:g} Nm/rad", "damping": "c2 = c3 = {:g} Nms/rad"}[kind]
+    values = PAPER_STIFFNESS if kind == "stiffness" else PAPER_DAMPING
+    by = {o.name: o for o in outcomes}
+    columns, names = [], []
+    for i, (value, name) in enumerate(zip(values, row_names(kind))):
+        o = by.get(name)
+        if o is None or o.result is None:
+            continue
+        ts = o.result.timeseries
+        lab = label.format(value)
+        color = f"C{i}"
+        ax[0, 0].plot(ts.t, 1e3 * ts["twist"], color=color, lw=0.5, label=lab)
+        ax[0, 1].plot(ts.t, ts["i_s_alpha"], color=color, lw=0.5, label=lab)
+        f, m = spectrum(ts, "twist")
+        ax[1, 0].plot(f, 1e3 * m, color=color, lw=0.8, label=lab)
+        fi, mi = spectrum(ts, "i_s_alpha")
+        ax[1, 1].semilogy(fi, np.maximum(mi, 1e-6), color=color, lw=0.6, label=lab)
+        columns += [ts.t, ts["twist"], ts["i_s_alpha"]]
+        names += [f"t_{name}", f"twist_{name}", f"i_s_alpha_{name}"]
+    ax[0, 0].set(xlabel="time t [s]", ylabel="twist φ3 − φ4 [mrad]", title="(a) wheel-to-wheel twist")
+    ax[0, 1].set(xlabel="time t [s]", ylabel="stator current i_α^s [A]", title="(b) stator current")
+    ax[1, 0].set(xlabel="frequency [Hz]", ylabel="amplitude [mrad]", title="(c) spectrum of the twist",
+                 xlim=(0, 400))
+    ax[1, 1].set(xlabel="frequency [Hz]", ylabel="amplitude [A]", title="(d) spectrum of the stator current",
+                 xlim=(0, 400))
+    ax[0, 0].legend(loc="upper left")
+    ax[1, 0].legend(loc="upper right")
+    title = {"stiffness": "Fig. 5: stiffness variants", "damping": "Fig. 4: damping variants"}[kind]
+    fig.suptitle(title + " (spectra over the second half of the run)")
+    fig.savefig(path)
+    plt.close(fig)
+    if columns:
+        n = min(len(c) for c in columns)
+        np.savetxt(csv_path, np.column_stack([c[:n] for c in columns]), delimiter=",", header=",".join(names),
+                   comments="", fmt="%.10g")
+
+
+# ----------------------------------------------------------------------------------------------
+# Report
+# ----------------------------------------------------------------------------------------------
+def _fmt(x, spec=".4g"):
+    return "–" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+
+
+def write_report(out_dir: Path, params, solver, rows, table, claim_list, failures, wall, extra_sections=()):
+    sim, tr, w, ini = params.simulation, params.track, params.wheelset, params.initial
+    adhesion = tr.adhesion if isinstance(tr.adhesion, str) else json.dumps(tr.adhesion)
+    lines = [
+        "# Reproduction of the paper's numerical study",
+        "",
+        "Produced by `wheelset-drive paper`. Paper: *An analysis of the self-excited torsional vibrations of the "
+        "electromechanical drive system* (Sec. 3, Figs. 3–5, Table 3). Readings of the paper and defaults: "
+        "`docs/parameters.md`.",
+        "",
+        "## Parameter set and assumptions",
+        "",
+        "| what | value | source |",
+        "|---|---|---|",
+        "| motor, drivetrain, Q, m | as the paper (Sec. 2–3, Table 2) | paper |",
+        f"| wheel radius r | {w.r:g} m | assumed (not in the paper) |",
+        f"| vehicle speed | V = {params.V:.4g} m/s (s0 = {params.s0:.4g}), constant | "
+        f"{'given as V' if tr.V is not None else 'from s0'}; assumed |",
+        f"| duration t_k | {sim.t_end:g} s | assumed |",
+        f"| adhesion | {adhesion} | assumed: the paper does not say which curve Table 3 used |",
+        f"| initial state | twist0 = {ini.twist0:g} rad, currents {ini.currents!r}, rotor and pinion at "
+        f"ω_e/p, wheels at χ·ω_e/p | assumed |",
+        f"| solver and step | {solver}, h = {sim.h:g} s, output every {sim.output_dt:g} s | RK4, the paper's method |",
+        f"| normal force per wheel | N = Q + m/2·g = {params.normal_force:.1f} N | MODEL-NOTES 5 |",
+        "",
+        f"Wall time of the whole study: {wall:.1f} s.",
+        "",
+    ]
+    if failures:
+        lines += ["## Failed variants", ""]
+        lines += [f"- **{name}**: {err.splitlines()[0]}" for name, err in failures]
+        lines += [""]
+    lines += ["## The paper's claims", "", "| claim | reproduced | evidence |", "|---|---|---|"]
+    for claim, ok, evidence in claim_list:
+        lines.append(f"| {claim} | {'yes' if ok else '**no**'} | {evidence} |")
+    lines += [
+        "",
+        "## Table 3",
+        "",
+        "Table 3 is labelled kWs, while Eq. (7) defines a mean power. The comparison uses the energy "
+        "E_el = ∫ p_el dt over t_k [kWs]; the mean power P_el = E_el / t_k [kW] is given beside it.",
+        "",
+        "| row | value | paper [kWs] | model E_el [kWs] | model P_el [kW] | relative difference |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in table:
+        unit = "Nm/rad" if r["row"] == "stiffness" else "Nms/rad"
+        lines.append(f"| {r['row']} | {r['value']:g} {unit} | {r['paper_kWs']:.2f} | {_fmt(r['model_E_el_kWs'], '.2f')} | "
+                     f"{_fmt(r['model_P_el_kW'], '.1f')} | {_fmt(100 * r['relative_difference'], '+.1f')} % |")
+    lines += ["", f"RMS of the relative differences: {100 * table3_residual(table):.1f} %.", ""]
+    lines += ["## Variants", "",
+              "| variant | twist amplitude [rad] | dominant frequency [Hz] | axle mode [Hz] | growth factor | "
+              "‖i_s‖ oscillation [A] at [Hz] | min creep | E_el [kWs] |",
+              "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['name']} | {_fmt(r['twist_amplitude_rad'])} | {_fmt(r['twist_frequency_Hz'], '.1f')} | "
+                     f"{_fmt(r['axle_frequency_Hz'], '.1f')} | {_fmt(r['growth_factor'], '.3g')} | "
+                     f"±{_fmt(r['current_magnitude_oscillation_A'], '.3g')} at {_fmt(r['current_magnitude_frequency_Hz'], '.1f')} | "
+                     f"{_fmt(r['slip_min'], '.3f')} | {_fmt(r['E_el_kWs'], '.2f')} |")
+    lines += ["", "Twist amplitude: half the peak-to-peak twist over the last 20 % of the run. Growth factor: that "
+              "amplitude over the initial twist. Dominant frequency: largest peak of the twist spectrum over the "
+              "second half of the run.", ""]
+    lines += ["## Figures", "",
+              "![Fig. 3](fig3_adhesion.png)", "", "![Fig. 4](fig4_damping.png)", "", "![Fig. 5](fig5_stiffness.png)", "",
+              "Data: `table3.csv`, `variants.csv`, `fig4_damping.csv`, `fig5_stiffness.csv`, and each variant's "
+              "`variants/<name>/timeseries.csv` with its `summary.json` and `config.toml`.", ""]
+    for section in extra_sections:
+        lines += list(section) + [""]
+    (out_dir / "report.md").write_text("\n".join(lines), encoding="utf-8")
+
+
+def write_csv(path, rows):
+    if not rows:
+        return
+    keys = list(rows[0])
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(",".join(keys) + "\n")
+        for r in rows:
+            fh.write(",".join(repr(r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + "\n")
+
+
+def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections=()):
+    """Run the seven variants, write figures, tables and the report. Returns (rows, table, failures)."""
+    import time
+    from .cli import write_run
+    from .study import run_variants
+
+    t0 = time.perf_counter()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "variants").mkdir(exist_ok=True)
+
+    def save(outcome):  # each variant is on disk as soon as it finishes
+        if outcome.result is not None:
+            write_run(out_dir / "variants" / outcome.name, outcome.result)
+
+    outcomes = run_variants(params, paper_variants(), solver, jobs=jobs, progress=progress, label="paper",
+                            on_result=save)
+    failures = [(o.name, o.error) for o in outcomes if not o.ok]
+    good = [o for o in outcomes if o.ok]
+    rows = [analyse(o, o.result.params) for o in good]
+    table = table3(rows)
+    claim_list = claims(rows, params)
+    figure_adhesion(params, out_dir / "fig3_adhesion.png")
+    figure_variants(good, "damping", out_dir / "fig4_damping.png", out_dir / "fig4_damping.csv")
+    figure_variants(good, "stiffness", out_dir / "fig5_stiffness.png", out_dir / "fig5_stiffness.csv")
+    write_csv(out_dir / "table3.csv", table)
+    write_csv(out_dir / "variants.csv", rows)
+    (out_dir / "config.toml").write_text(params.to_toml(), encoding="utf-8")
+    write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0,
+                 extra_sections)
+    return rows, table, failures, claim_list
+
+
+__all__ = ["paper_variants", "run_paper", "table3", "table3_residual", "claims", "analyse", "UNITS"]

@@ -1,0 +1,101 @@
+"""Running many variants of one parameter set in parallel processes, with one progress bar.
+
+A variant is a name and a dict of overrides ``{section: {key: value}}`` applied to a base
+:class:`DriveParameters`. Each runs in its own process; a failing variant is reported by name with its
+error, and the others still complete.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+
+
+@dataclass
+class VariantOutcome:
+    name: str
+    overrides: dict
+    result: object = None  # SimulationResult
+    error: str = ""
+
+    @property
+    def ok(self):
+        return self.result is not None and not self.error
+
+
+def _run_one(args):
+    name, base, overrides, solver = args
+    from .simulate import SimulationDiverged, simulate
+    try:
+        params = base.replace(**overrides)
+        return VariantOutcome(name, overrides, simulate(params, solver, progress=False))
+    except SimulationDiverged as exc:
+        return VariantOutcome(name, overrides, exc.result, str(exc))
+    except Exception as exc:  # reported by name; the study goes on
+        return VariantOutcome(name, overrides, None, f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}")
+
+
+class StudyProgress:
+    """One progress line for a whole study: variants done of total, elapsed and estimated time left."""
+
+    def __init__(self, label, total, stream=None, enabled=True):
+        self.label, self.total, self.enabled = label, total, enabled
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+        self.done = 0
+        self.failed = 0
+
+    def step(self, outcome):
+        self.done += 1
+        self.failed += 0 if outcome.ok else 1
+        if not self.enabled:
+            return
+        elapsed = time.perf_counter() - self.start
+        left = elapsed / self.done * (self.total - self.done)
+        bar = "#" * int(30 * self.done / self.total)
+        status = "ok" if outcome.ok else "FAILED"
+        msg = (f"{self.label} [{bar:<30}] {self.done}/{self.total}  {elapsed:6.1f} s, ~{left:5.1f} s left"
+               f"  ({outcome.name}: {status})")
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        self.stream.write(("\r" + msg + " " * 8) if tty else (msg + "\n"))
+        if tty and self.done == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def default_jobs():
+    return os.cpu_count() or 1
+
+
+def run_variants(base, variants, solver, jobs=None, progress=True, label="study", on_result=None):
+    """Run ``variants`` (list of ``(name, overrides)``) of ``base`` with ``solver`` in ``jobs`` processes.
+
+    Returns the outcomes in the order of ``variants``. ``on_result(outcome)`` is called in the parent
+    as each variant finishes (to save it at once, so that nothing computed is lost).
+    """
+    jobs = jobs or default_jobs()
+    bar = StudyProgress(label, len(variants), enabled=progress)
+    outcomes = {}
+    tasks = [(name, base, overrides, solver) for name, overrides in variants]
+    if jobs == 1:
+        for task in tasks:
+            out = _run_one(task)
+            outcomes[out.name] = out
+            if on_result:
+                on_result(out)
+            bar.step(out)
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=ctx) as pool:
+            futures = [pool.submit(_run_one, task) for task in tasks]
+            for fut in as_completed(futures):
+                out = fut.result()
+                outcomes[out.name] = out
+                if on_result:
+                    on_result(out)
+                bar.step(out)
+    return [outcomes[name] for name, _ in variants]
