@@ -61,6 +61,39 @@ def polach_mu(s, w, c):
     return sign * (2.0 * mu_w / math.pi) * (ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(c[4] * eps))
 
 
+def eq4_dmu(s, c):
+    """dμ/ds of :func:`eq4_mu` (even in s); for s = 0 the right-hand derivative."""
+    x = -s if s < 0.0 else s
+    sech = 1.0 / math.cosh(c[1] * x)
+    ex = c[3] * x
+    return 0.3 * (-math.exp(-x) + 0.5 * c[1] * sech * sech + c[2] * c[3] / (1.0 + ex * ex) + c[4] * math.exp(c[4] * x))
+
+
+def polach_dmu(s, w, c):
+    """(∂μ/∂s, ∂μ/∂w) of :func:`polach_mu`; both even in (s, w)."""
+    x = -s if s < 0.0 else s
+    aw = abs(w)
+    mu0, A, B, kA, kS, stiffness = c[0], c[1], c[2], c[3], c[4], c[5]
+    e = math.exp(-B * aw)
+    mu_w = mu0 * ((1.0 - A) * e + A)
+    eps = stiffness * x / mu_w
+    ka_eps = kA * eps
+    ks_eps = kS * eps
+    F = ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(ks_eps)
+    dF = kA * (1.0 - ka_eps * ka_eps) / (1.0 + ka_eps * ka_eps) ** 2 + kS / (1.0 + ks_eps * ks_eps)
+    dmu_ds = (2.0 / math.pi) * dF * stiffness
+    dmu_w_daw = -mu0 * (1.0 - A) * B * e
+    dmu_dw = (2.0 / math.pi) * (F - eps * dF) * dmu_w_daw
+    return dmu_ds, dmu_dw
+
+
+def law_dmu(kind, s, w, c):
+    """(∂μ/∂s, ∂μ/∂w) of the law ``kind``; Eq. (4) does not depend on w."""
+    if kind == KIND_EQ4:
+        return eq4_dmu(s, c), 0.0
+    return polach_dmu(s, w, c)
+
+
 def law_mu(kind, s, w, c):
     """μ(s, w) of the law ``kind`` (:data:`KIND_EQ4` or :data:`KIND_POLACH`) with coefficients ``c``."""
     if kind == KIND_EQ4:

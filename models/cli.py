@@ -8,6 +8,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .parameters import SOLVERS, ConfigError, load_config, loads_config
 
 
@@ -131,6 +133,107 @@ def cmd_calibrate(args) -> int:
     return 0
 
 
+def cmd_stability(args) -> int:
+    import time
+
+    from . import stability as st
+
+    params = load_config(args.config, list(args.set or []))
+    axes = [st.parse_map(spec) for spec in (args.map or [])]
+    if len(axes) > 2:
+        raise ConfigError(f"--map given {len(axes)} times: at most two parameters")
+    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-stability")
+    _check_writable(out_dir)
+    try:
+        op = st.operating_point(params)
+    except st.NoOperatingPoint as exc:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "operating_point.json").write_text(json.dumps({"exists": False, "reason": str(exc)}, indent=2) + "\n")
+        print(f"error: no operating point: {exc}", file=sys.stderr)
+        return 1
+    mode_list = st.modes(params, op)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    doc = {"exists": True, **op.to_dict(), "V_m_per_s": params.V, "s0": params.s0,
+           "modes": [m.to_dict() for m in mode_list]}
+    try:
+        axle = st.axle_mode(mode_list)
+        doc["axle_mode"] = {"frequency_Hz": axle.frequency_Hz, "growth_rate_1_per_s": axle.growth_rate,
+                            "creep_growth_rate_1_per_s": axle.creep_growth_rate,
+                            "growth_rate_without_creep_slope_1_per_s": axle.growth_rate - axle.creep_growth_rate}
+    except LookupError:
+        axle = None
+    (out_dir / "operating_point.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    with open(out_dir / "eigenvalues.csv", "w", encoding="utf-8") as fh:
+        fh.write("mode,frequency_Hz,growth_rate_1_per_s,damping_ratio\n")
+        for m in mode_list:
+            fh.write(f"{m.name},{m.frequency_Hz!r},{m.growth_rate!r},{m.damping_ratio!r}\n")
+    print(f"operating point: motor {op.omega_motor:.6g} rad/s (slip {100 * op.motor_slip:.3f} %), creep "
+          f"{op.creep_l:.5g} / {op.creep_r:.5g}, T_motor {op.T_motor:.5g} Nm, P_el {op.P_el / 1e3:.4g} kW")
+    print(f"{'mode':24s} {'f [Hz]':>10s} {'growth [1/s]':>13s} {'damping ratio':>14s}")
+    for m in mode_list:
+        flag = "  UNSTABLE" if m.growth_rate > 0 else ""
+        print(f"{m.name:24s} {m.frequency_Hz:10.3f} {m.growth_rate:13.4f} {m.damping_ratio:14.5f}{flag}")
+    if axle is not None:
+        print(f"axle mode: growth {axle.growth_rate:.4g} 1/s, of which the creep slope gives "
+              f"{axle.creep_growth_rate:.4g} 1/s")
+    written = ["operating_point.json", "eigenvalues.csv"]
+    if axes:
+        t0 = time.perf_counter()
+        grid = st.stability_map(params, axes)
+        wall = time.perf_counter() - t0
+        _write_map(out_dir, axes, grid)
+        written += ["stability_map.csv", "stability_map.png"]
+        print(f"stability map: {grid.size} points in {wall:.2f} s; {int(np.sum(np.isnan(grid)))} without an operating point")
+    print(f"written: {', '.join(str(out_dir / w) for w in written)}")
+    return 0
+
+
+def _axis_label(keys):
+    from .parameters import SECTIONS  # noqa: F401  (names only)
+    units = {"c1": "Nms/rad", "c2": "Nms/rad", "c3": "Nms/rad", "k1": "Nm/rad", "k2": "Nm/rad", "k3": "Nm/rad",
+             "s0": "–", "V": "m/s", "r": "m", "Q": "N", "chi": "–", "I_kl": "kg m²", "I_kr": "kg m²", "U": "V"}
+    name = " = ".join(f"{s}.{k}" for s, k in keys)
+    unit = units.get(keys[0][1])
+    return f"{name} [{unit}]" if unit else name
+
+
+def _write_map(out_dir, axes, grid):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = ["+".join(f"{s}.{k}" for s, k in keys) for keys, _ in axes]
+    with open(out_dir / "stability_map.csv", "w", encoding="utf-8") as fh:
+        if len(axes) == 1:
+            fh.write(f"{names[0]},max_growth_rate_1_per_s\n")
+            for v, g in zip(axes[0][1], grid):
+                fh.write(f"{v!r},{g!r}\n")
+        else:
+            fh.write(f"{names[0]},{names[1]},max_growth_rate_1_per_s\n")
+            for i, b in enumerate(axes[1][1]):
+                for j, a in enumerate(axes[0][1]):
+                    fh.write(f"{a!r},{b!r},{grid[i, j]!r}\n")
+    fig, ax = plt.subplots(figsize=(6.3, 4.2), constrained_layout=True)
+    if len(axes) == 1:
+        ax.plot(axes[0][1], grid, "k-")
+        ax.axhline(0.0, color="C3", lw=1, label="stability boundary (growth rate = 0)")
+        ax.set_xlabel(_axis_label(axes[0][0]))
+        ax.set_ylabel("largest growth rate [1/s]")
+        ax.legend()
+    else:
+        X, Y = np.meshgrid(axes[0][1], axes[1][1])
+        lim = np.nanmax(np.abs(grid)) if np.any(np.isfinite(grid)) else 1.0
+        pcm = ax.pcolormesh(X, Y, grid, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+        fig.colorbar(pcm, ax=ax, label="largest growth rate [1/s]")
+        if np.nanmin(grid) < 0 < np.nanmax(grid):
+            cs = ax.contour(X, Y, grid, levels=[0.0], colors="k", linewidths=1.5)
+            ax.clabel(cs, fmt={0.0: "growth rate = 0"}, fontsize=8)
+        ax.set_xlabel(_axis_label(axes[0][0]))
+        ax.set_ylabel(_axis_label(axes[1][0]))
+    ax.set_title("Stability of the operating point (red: unstable)")
+    fig.savefig(out_dir / "stability_map.png", dpi=150)
+    plt.close(fig)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wheelset-drive",
@@ -166,6 +269,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_calibrate)
+
+    p = sub.add_parser("stability", help="operating point, eigenvalues of the coupled system, stability maps")
+    p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
+    p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-stability)")
+    p.add_argument("--map", action="append", metavar="PARAM=start:stop:n",
+                   help="map the largest growth rate over PARAM (section.key, or keys joined by + to vary "
+                        "together, e.g. drivetrain.c2+drivetrain.c3=0:1000:41); give twice for a 2-D map")
+    p.set_defaults(func=cmd_stability)
     return parser
 
 

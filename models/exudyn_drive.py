@@ -125,8 +125,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="sy
         creep_function = "python"  # a symbolic function cannot read the vehicle node's speed
     d = params.drivetrain
     chi = d.chi
-    w_sync = params.motor.omega_sync
-    tw = params.initial.twist0
+    y0 = params.initial_state()  # φ1..φ4, φ̇1..φ̇4, currents
     items = DriveItems(gear=gear, vehicle_node=vehicle_node)
 
     def inertia(name, J, phi0, omega0, node=None):
@@ -138,16 +137,16 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="sy
         items.objects[name] = mbs.AddObject(ObjectRotationalMass1D(nodeNumber=node, inertia=J, name=name))
         return node
 
-    n_rotor = inertia("rotor", d.I_s, 0.0, w_sync)
-    n_pinion = inertia("pinion", d.I_z, 0.0, w_sync)
+    n_rotor = inertia("rotor", d.I_s, y0[0], y0[4])
+    n_pinion = inertia("pinion", d.I_z, y0[1], y0[5])
     if gear == "constraint":
-        inertia("gear", d.I_g, 0.0, chi * w_sync)
+        inertia("gear", d.I_g, chi * y0[1], chi * y0[5])
     else:
         inertia("gear", chi * chi * d.I_g, 0.0, 0.0, node=n_pinion)  # gear inertia reflected to the pinion
         items.nodes["gear"] = None
         items.markers["gear"] = None
-    n_wheel_l = inertia("wheel_l", d.I_kl, 0.5 * tw, chi * w_sync)
-    n_wheel_r = inertia("wheel_r", d.I_kr, -0.5 * tw, chi * w_sync)
+    n_wheel_l = inertia("wheel_l", d.I_kl, y0[2], y0[6])
+    n_wheel_r = inertia("wheel_r", d.I_kr, y0[3], y0[7])
     m = items.markers
 
     items.objects["clutch"] = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
@@ -168,14 +167,14 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="sy
     else:
         items.objects["gear_mesh"] = None
 
-    _add_motor(mbs, params, items, n_rotor)
+    _add_motor(mbs, params, items, n_rotor, y0[8:12])
     _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node, creep_function)
     if sensors:
         _add_sensors(mbs, params, items, progress)
     return items
 
 
-def _add_motor(mbs, params, items, n_rotor):
+def _add_motor(mbs, params, items, n_rotor, currents0):
     km = params.motor.k
     u_amp, omega_e = km[6], km[7]
     get = mbs.GetNodeOutput
@@ -187,7 +186,7 @@ def _add_motor(mbs, params, items, n_rotor):
     CURRENT_LIMIT2 = CURRENT_LIMIT * CURRENT_LIMIT
 
     n_motor = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0] * 5,
-                                          initialCoordinates=list(params.initial_currents()) + [0.0],
+                                          initialCoordinates=list(currents0) + [0.0],
                                           numberOfODE1Coordinates=5, name="motor"))
     items.nodes["motor"] = n_motor
 

@@ -29,6 +29,7 @@ from .adhesion import ADHESION_NAMES, EQ4_SETS, POLACH_SETS, Eq4Law, PolachLaw
 G_ACCEL = 9.81  # m/s², gravitational acceleration used in Eq. (2)
 SOLVERS = ("reference", "exudyn-rk4", "exudyn-implicit")
 INITIAL_CURRENTS = ("zero", "steady-state")
+INITIAL_STATES = ("synchronous", "operating-point")
 
 
 class ConfigError(ValueError):
@@ -148,11 +149,15 @@ class Initial:
                               direct-on-line transient); "steady-state": the currents start at the
                               equivalent-circuit steady state of the initial (synchronous) rotor
                               speed, i.e. the machine is already magnetised
+    state     –     "synchronous"  "synchronous": speeds and angles as above; "operating-point": every
+                              state at the drive's steady operating point (``models.stability``), the
+                              twist seed added on top; currents must then stay "zero" (the default)
     ========  ====  ========  =======================================================================
     """
 
     twist0: float = 1.0e-4
     currents: str = "zero"
+    state: str = "synchronous"
 
 
 SECTIONS = {"motor": InductionMotor, "drivetrain": Drivetrain, "wheelset": Wheelset, "track": Track,
@@ -189,11 +194,24 @@ class DriveParameters:
         """Wheel speed at synchronous motor speed, χ·ω_e/p [rad/s]."""
         return self.drivetrain.chi * self.motor.omega_sync
 
-    def initial_currents(self) -> tuple:
-        """(i_s_alpha, i_s_beta, i_r_d, i_r_q) at t = 0 [A], from ``initial.currents``."""
+    def initial_state(self) -> tuple:
+        """The 12 initial states (φ1..φ4, φ̇1..φ̇4, i_s_alpha, i_s_beta, i_r_d, i_r_q) of ``[initial]``;
+        every solver starts from these."""
+        tw = self.initial.twist0
+        chi = self.drivetrain.chi
+        if self.initial.state == "operating-point":
+            from .stability import operating_point
+            x = operating_point(self, scan=False).x
+            # relative angles θ_c = φ1 − φ2, θ_l = χφ2 − φ3, θ_r = χφ2 − φ4 with φ2 = 0; the stationary-frame
+            # currents at t = 0 equal the synchronous-frame ones
+            return (x[0], 0.0, -x[1] + 0.5 * tw, -x[2] - 0.5 * tw, x[3], x[4], x[5], x[6],
+                    x[7], x[8], x[9], x[10])
+        w = self.motor.omega_sync
         if self.initial.currents == "steady-state":
-            return self.motor.steady_state_currents(self.motor.omega_sync, 0.0)
-        return (0.0, 0.0, 0.0, 0.0)
+            currents = self.motor.steady_state_currents(w, 0.0)
+        else:
+            currents = (0.0, 0.0, 0.0, 0.0)
+        return (0.0, 0.0, 0.5 * tw, -0.5 * tw, w, w, chi * w, chi * w) + tuple(currents)
 
     @property
     def V(self) -> float:
@@ -312,6 +330,10 @@ def _check_type(section, key, value, cls):
         if value not in SOLVERS:
             raise ConfigError(f"{where}: unknown solver; allowed: {', '.join(SOLVERS)}")
         return
+    if key == "state":
+        if value not in INITIAL_STATES:
+            raise ConfigError(f"{where}: allowed: {', '.join(map(repr, INITIAL_STATES))}")
+        return
     if key == "currents":
         if value not in INITIAL_CURRENTS:
             raise ConfigError(f"{where}: allowed: {', '.join(map(repr, INITIAL_CURRENTS))}")
@@ -420,6 +442,11 @@ def _validate(p: DriveParameters):
                           f"simulation.h = {s.h!r}")
     if s.solver not in SOLVERS:
         raise ConfigError(f"simulation.solver = {s.solver!r}: unknown solver; allowed: {', '.join(SOLVERS)}")
+    if p.initial.state not in INITIAL_STATES:
+        raise ConfigError(f"initial.state = {p.initial.state!r}: allowed: {', '.join(map(repr, INITIAL_STATES))}")
+    if p.initial.state == "operating-point" and p.initial.currents != "zero":
+        raise ConfigError(f"initial.currents = {p.initial.currents!r} with initial.state = 'operating-point': the "
+                          f"operating point sets the currents; leave initial.currents at 'zero'")
     if p.initial.currents not in INITIAL_CURRENTS:
         raise ConfigError(f"initial.currents = {p.initial.currents!r}: allowed: {', '.join(map(repr, INITIAL_CURRENTS))}")
     if not math.isfinite(p.initial.twist0):

@@ -48,18 +48,8 @@ def matrices(params):
 
 
 def initial_state(params):
-    """Default initial state of issue 2 (see ``models.parameters.Initial``), 12 entries."""
-    y = np.zeros(N_STATES)
-    tw = params.initial.twist0
-    y[2] = 0.5 * tw
-    y[3] = -0.5 * tw
-    w_sync = params.motor.omega_sync
-    y[4] = w_sync
-    y[5] = w_sync
-    y[6] = params.drivetrain.chi * w_sync
-    y[7] = params.drivetrain.chi * w_sync
-    y[8:12] = params.initial_currents()
-    return y
+    """The 12 initial states as an array (``DriveParameters.initial_state``)."""
+    return np.array(params.initial_state(), dtype=float)
 
 
 # -- compiled kernel ----------------------------------------------------------------------------

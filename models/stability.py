@@ -1,0 +1,493 @@
+"""Operating point and eigenvalues of the coupled motor–drivetrain–creep system (beyond the paper).
+
+Under the direct-on-line supply the stator quantities rotate at ω_e, so in the stationary frame the
+steady state is periodic. Written in the synchronous frame, i = e^{jω_e t}·I (an exact transform of
+Eq. 5 for stator and rotor currents alike), and with relative angles for the elastic coordinates, the
+steady state is an equilibrium of an autonomous system with 11 states:
+
+    x = (θ_c, θ_l, θ_r, ω1, ω2, ω3, ω4, I_sd, I_sq, I_rd, I_rq)
+    θ_c = φ1 − φ2 (clutch),  θ_l = χ·φ2 − φ3,  θ_r = χ·φ2 − φ4 (axle halves)
+
+    θ̇_c = ω1 − ω2,  θ̇_l = χω2 − ω3,  θ̇_r = χω2 − ω4
+    I_s·ω̇1 = M_s − k1θ_c − c1(ω1 − ω2)                                   (Eq. 1, 6)
+    (I_z + χ²I_g)·ω̇2 = k1θ_c + c1(ω1 − ω2) − χ[k2θ_l + c2(χω2 − ω3)] − χ[k3θ_r + c3(χω2 − ω4)]
+    I_kl·ω̇3 = k2θ_l + c2(χω2 − ω3) − r·N·μ(s_l),  likewise the right wheel     (Eqs. 2–4)
+    L·İ = v − [R + Ω(ω1)·L]·I,  v = (√(3/2)·U, 0, 0, 0),                    (Eq. 5, rotated)
+    Ω = blockdiag(ω_e·J, (ω_e − p·ω1)·J),  J = [[0, −1], [1, 0]]
+    M_s = p·(3/2)Lm·(I_sq·I_rd − I_sd·I_rq)                                  (Eq. 6, unchanged)
+
+The equilibrium has ω1 = ω2 = ω, ω3 = ω4 = χω and reduces to one equation in ω, the motor's
+equivalent-circuit torque against the creep's: T_m(ω) = χ·r·N·(μ(s_l) + μ(s_r)). It is bracketed on a
+fine grid, refined by bisection, and then polished by Newton on all 11 equations. The Jacobian is
+analytic, with dμ/ds and dμ/dw from ``models.adhesion``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from .adhesion import law_dmu
+from .parameters import ConfigError
+
+STATE_NAMES = ("theta_clutch", "theta_axle_l", "theta_axle_r", "omega_motor", "omega_pinion", "omega_wheel_l",
+               "omega_wheel_r", "I_sd", "I_sq", "I_rd", "I_rq")
+
+
+class NoOperatingPoint(ValueError):
+    """The drive has no steady operating point for these parameters; the message says why."""
+
+
+@dataclass
+class OperatingPoint:
+    x: np.ndarray  # the 11 equilibrium states (STATE_NAMES)
+    omega_motor: float
+    motor_slip: float
+    creep_l: float
+    creep_r: float
+    T_motor: float
+    T_creep_l: float
+    T_creep_r: float
+    P_el: float
+    residual: float
+    other_equilibria: list = field(default_factory=list)
+
+    def to_dict(self):
+        I_s = complex(self.x[7], self.x[8])
+        I_r = complex(self.x[9], self.x[10])
+        return {
+            "omega_motor_rad_per_s": self.omega_motor, "motor_slip": self.motor_slip,
+            "omega_wheel_rad_per_s": float(self.x[5]),
+            "creep_l": self.creep_l, "creep_r": self.creep_r,
+            "T_motor_Nm": self.T_motor, "T_creep_l_Nm": self.T_creep_l, "T_creep_r_Nm": self.T_creep_r,
+            "P_el_kW": self.P_el / 1e3,
+            "stator_current_amplitude_A": abs(I_s), "rotor_current_amplitude_A": abs(I_r),
+            "currents_synchronous_frame_A": {"I_sd": float(self.x[7]), "I_sq": float(self.x[8]),
+                                             "I_rd": float(self.x[9]), "I_rq": float(self.x[10])},
+            "clutch_twist_rad": float(self.x[0]), "axle_twist_l_rad": float(self.x[1]),
+            "axle_twist_r_rad": float(self.x[2]),
+            "equation_residual": self.residual,
+            "other_equilibria_omega_motor_rad_per_s": self.other_equilibria,
+        }
+
+
+class _Model:
+    """Constants of the synchronous-frame model for one parameter set."""
+
+    def __init__(self, params):
+        d, m = params.drivetrain, params.motor
+        self.params = params
+        self.chi = d.chi
+        self.J = np.array([d.I_s, d.I_z + d.chi ** 2 * d.I_g, d.I_kl, d.I_kr])
+        self.k = (d.k1, d.k2, d.k3)
+        self.c = (d.c1, d.c2, d.c3)
+        self.r, self.N, self.V = params.wheelset.r, params.normal_force, params.V
+        law = params.adhesion_law()
+        self.law = law
+        self.kind, self.cl = law.kind, law.coefficients
+        self.p = m.pole_pairs
+        self.M = 1.5 * m.Lm
+        self.Rs, self.Rr = m.Rs, m.Rr
+        self.we = m.omega_e
+        self.L = np.array(m.inductance_matrix())
+        self.Linv = np.linalg.inv(self.L)
+        self.v = np.array([math.sqrt(1.5) * m.U, 0.0, 0.0, 0.0])
+        self.R = np.diag([m.Rs, m.Rs, m.Rr, m.Rr])
+
+    def omega_matrix(self, omega1):
+        Jr = np.array([[0.0, -1.0], [1.0, 0.0]])
+        W = np.zeros((4, 4))
+        W[0:2, 0:2] = self.we * Jr
+        W[2:4, 2:4] = (self.we - self.p * omega1) * Jr
+        return W
+
+    def torque(self, I):
+        return self.p * self.M * (I[1] * I[2] - I[0] * I[3])
+
+    def creep_torque(self, omega_wheel):
+        w = self.r * omega_wheel - self.V
+        mu = self.law.mu(w / self.V, w)
+        return self.r * self.N * mu
+
+    def rhs(self, x):
+        th_c, th_l, th_r, w1, w2, w3, w4 = x[:7]
+        I = x[7:11]
+        k1, k2, k3 = self.k
+        c1, c2, c3 = self.c
+        chi = self.chi
+        clutch = k1 * th_c + c1 * (w1 - w2)
+        axle_l = k2 * th_l + c2 * (chi * w2 - w3)
+        axle_r = k3 * th_r + c3 * (chi * w2 - w4)
+        f = np.empty(11)
+        f[0] = w1 - w2
+        f[1] = chi * w2 - w3
+        f[2] = chi * w2 - w4
+        f[3] = (self.torque(I) - clutch) / self.J[0]
+        f[4] = (clutch - chi * axle_l - chi * axle_r) / self.J[1]
+        f[5] = (axle_l - self.creep_torque(w3)) / self.J[2]
+        f[6] = (axle_r - self.creep_torque(w4)) / self.J[3]
+        f[7:11] = self.Linv @ (self.v - (self.R + self.omega_matrix(w1) @ self.L) @ I)
+        return f
+
+    def jacobian(self, x, creep_slope=True):
+        """Analytic ∂f/∂x. ``creep_slope=False`` drops the creep's dμ terms (to isolate their share)."""
+        k1, k2, k3 = self.k
+        c1, c2, c3 = self.c
+        chi = self.chi
+        Jm = np.zeros((11, 11))
+        Jm[0, 3], Jm[0, 4] = 1.0, -1.0
+        Jm[1, 4], Jm[1, 5] = chi, -1.0
+        Jm[2, 4], Jm[2, 6] = chi, -1.0
+        # rotor
+        I = x[7:11]
+        pM = self.p * self.M
+        dT = pM * np.array([-I[3], I[2], I[1], -I[0]])
+        Jm[3, 0] = -k1 / self.J[0]
+        Jm[3, 3] = -c1 / self.J[0]
+        Jm[3, 4] = c1 / self.J[0]
+        Jm[3, 7:11] = dT / self.J[0]
+        # pinion with gear
+        Jm[4, 0] = k1 / self.J[1]
+        Jm[4, 1] = -chi * k2 / self.J[1]
+        Jm[4, 2] = -chi * k3 / self.J[1]
+        Jm[4, 3] = c1 / self.J[1]
+        Jm[4, 4] = (-c1 - chi * chi * (c2 + c3)) / self.J[1]
+        Jm[4, 5] = chi * c2 / self.J[1]
+        Jm[4, 6] = chi * c3 / self.J[1]
+        # wheels: creep torque r·N·μ(s, w), s = w/V, w = r·ω − V: d/dω = r·N·r·(μ_s/V + μ_w)
+        for row, th, kk, cc, omega in ((5, 1, k2, c2, x[5]), (6, 2, k3, c3, x[6])):
+            Jm[row, th] = kk / self.J[row - 3]
+            Jm[row, 4] = chi * cc / self.J[row - 3]
+            slope = self.creep_damping(omega) if creep_slope else 0.0
+            Jm[row, row] = (-cc - slope) / self.J[row - 3]
+        # electrical: İ = L⁻¹(v − (R + Ω(ω1)L)I)
+        Jm[7:11, 7:11] = -self.Linv @ (self.R + self.omega_matrix(x[3]) @ self.L)
+        dW = np.zeros((4, 4))
+        dW[2:4, 2:4] = -self.p * np.array([[0.0, -1.0], [1.0, 0.0]])
+        Jm[7:11, 3] = -self.Linv @ (dW @ self.L @ I)
+        return Jm
+
+    def creep_damping(self, omega_wheel):
+        """d(r·N·μ)/dω_wheel = r²·N·(∂μ/∂s / V + ∂μ/∂w) [Nms/rad]; negative on the falling branch."""
+        w = self.r * omega_wheel - self.V
+        mu_s, mu_w = law_dmu(self.kind, w / self.V, w, self.cl)
+        return self.r * self.r * self.N * (mu_s / self.V + mu_w)
+
+
+def _steady_currents(model, omega):
+    I_s, I_r = model.params.motor.steady_state_phasors(omega)
+    return np.array([I_s.real, I_s.imag, I_r.real, I_r.imag])
+
+
+def _equilibrium_from_speed(model, omega):
+    chi = model.chi
+    T_l = T_r = model.creep_torque(chi * omega)  # both wheels turn at χω in steady state
+    T = chi * (T_l + T_r)
+    x = np.zeros(11)
+    x[0] = T / model.k[0]
+    x[1] = T_l / model.k[1]
+    x[2] = T_r / model.k[2]
+    x[3] = x[4] = omega
+    x[5] = x[6] = chi * omega
+    x[7:11] = _steady_currents(model, omega)
+    return x
+
+
+def _balance(model, omega):
+    """Motor torque minus the creep torques reflected to the motor, at rotor speed ω."""
+    return model.params.motor.steady_state_torque(omega) - 2.0 * model.chi * model.creep_torque(model.chi * omega)
+
+
+@lru_cache(maxsize=64)
+def _breakdown(motor):
+    """(slip, torque) of the motor's breakdown point, motoring, from the equivalent circuit."""
+    slips = np.linspace(1e-4, 0.999, 2000)
+    T = np.array([motor.steady_state_torque(motor.omega_sync * (1 - s)) for s in slips])
+    j = int(np.argmax(T))
+    lo, hi = slips[max(j - 1, 0)], slips[min(j + 1, slips.size - 1)]
+    for _ in range(60):  # golden-section refinement of the maximum
+        a = hi - 0.618 * (hi - lo)
+        b = lo + 0.618 * (hi - lo)
+        if motor.steady_state_torque(motor.omega_sync * (1 - a)) > motor.steady_state_torque(motor.omega_sync * (1 - b)):
+            hi = b
+        else:
+            lo = a
+    s = 0.5 * (lo + hi)
+    return s, motor.steady_state_torque(motor.omega_sync * (1 - s))
+
+
+def _bisect_root(f, a, b, fa, tol):
+    for _ in range(200):
+        m = 0.5 * (a + b)
+        fm = f(m)
+        if fm == 0.0 or abs(b - a) < tol:
+            return m
+        if (fa < 0) == (fm < 0):
+            a, fa = m, fm
+        else:
+            b = m
+    return 0.5 * (a + b)
+
+
+def operating_point(params, scan=True) -> OperatingPoint:
+    """The steady operating point: the equilibrium on the motor's stable branch (motor slip between
+    generating and motoring breakdown), nearest synchronous speed. ``scan`` also lists every other
+    equilibrium between −5 % and 100 % motor slip. Raises :class:`NoOperatingPoint` with the reason if
+    there is none."""
+    model = _Model(params)
+    motor = params.motor
+    w_sync = motor.omega_sync
+    s_break, T_break = _breakdown(motor)
+
+    def g(w):
+        return _balance(model, w)
+
+    g_sync = g(w_sync)
+    if not math.isfinite(g_sync):
+        raise NoOperatingPoint(f"the torque balance is not finite at synchronous speed (V = {model.V!r} m/s)")
+    tol = 1e-14 * w_sync
+    if g_sync == 0.0:
+        omega = w_sync
+    else:
+        # motoring (load > 0, g_sync < 0) lies below synchronous speed, braking above it
+        edge = w_sync * (1.0 - s_break) if g_sync < 0 else w_sync * (1.0 + s_break)
+        g_edge = g(edge)
+        if (g_edge < 0) == (g_sync < 0):
+            demand = -g_sync
+            raise NoOperatingPoint(
+                f"no operating point on the motor's stable branch: the creep torque reflected to the motor is "
+                f"{demand / 1e3:.4g} kNm at synchronous speed and {(abs(T_break) - abs(g_edge)) / 1e3:.4g} kNm at the "
+                f"breakdown slip {100 * s_break:.1f} %, where the motor gives at most {T_break / 1e3:.4g} kNm: "
+                f"the demanded torque exceeds the breakdown torque")
+        omega = _bisect_root(g, w_sync, edge, g_sync, tol)
+    others = []
+    if scan:
+        grid = w_sync * (1.0 - np.linspace(-0.05, 0.999, 3000))
+        f = np.array([g(w) for w in grid])
+        for i in range(grid.size - 1):
+            if f[i] * f[i + 1] < 0.0:
+                root = _bisect_root(g, grid[i], grid[i + 1], f[i], tol)
+                if abs(root - omega) > 1e-9 * w_sync:
+                    others.append(float(root))
+    x = _equilibrium_from_speed(model, omega)
+    for _ in range(8):  # polish on all 11 equations
+        try:
+            dx = np.linalg.solve(model.jacobian(x), model.rhs(x))
+        except np.linalg.LinAlgError:
+            break
+        x = x - dx
+        if np.max(np.abs(dx)) < 1e-13 * max(1.0, float(np.max(np.abs(x)))):
+            break
+    scale = float(np.max(np.abs(model.rhs(x))))
+    if not np.all(np.isfinite(x)) or scale > 1e-6:
+        raise NoOperatingPoint(f"Newton did not converge on the full equations (largest residual {scale:.3g})")
+    I = x[7:11]
+    return OperatingPoint(
+        x=x, omega_motor=float(x[3]), motor_slip=float((w_sync - x[3]) / w_sync),
+        creep_l=float((model.r * x[5] - model.V) / model.V), creep_r=float((model.r * x[6] - model.V) / model.V),
+        T_motor=float(model.torque(I)), T_creep_l=float(model.creep_torque(x[5])),
+        T_creep_r=float(model.creep_torque(x[6])), P_el=float(model.v[0] * I[0]), residual=scale,
+        other_equilibria=others)
+
+
+# ----------------------------------------------------------------------------------------------
+# Modes
+# ----------------------------------------------------------------------------------------------
+@dataclass
+class Mode:
+    name: str
+    eigenvalue: complex
+    frequency_Hz: float
+    growth_rate: float
+    damping_ratio: float
+    shares: dict
+    creep_growth_rate: float = math.nan  # part of the growth rate that comes from the creep slope
+
+    def to_dict(self):
+        return {"mode": self.name, "eigenvalue_real": self.eigenvalue.real, "eigenvalue_imag": self.eigenvalue.imag,
+                "frequency_Hz": self.frequency_Hz, "growth_rate_1_per_s": self.growth_rate,
+                "damping_ratio": self.damping_ratio, "energy_shares": self.shares,
+                "creep_growth_rate_1_per_s": self.creep_growth_rate}
+
+
+def _energy_shares(model, v):
+    """Time-averaged energy of eigenvector ``v`` by part: inertias, springs, magnetic."""
+    k1, k2, k3 = model.k
+    kin = 0.5 * model.J * np.abs(v[3:7]) ** 2
+    pot = 0.5 * np.array([k1, k2, k3]) * np.abs(v[0:3]) ** 2
+    mag = 0.5 * float(np.real(np.conj(v[7:11]) @ model.L @ v[7:11]))
+    total = kin.sum() + pot.sum() + mag
+    names = ("rotor", "pinion", "wheel_l", "wheel_r")
+    shares = {n: float(e / total) for n, e in zip(names, kin)}
+    shares.update({n: float(e / total) for n, e in zip(("clutch", "axle_l", "axle_r"), pot)})
+    shares["magnetic"] = float(mag / total)
+    return shares
+
+
+def _name(model, lam, v, shares):
+    oscillatory = abs(lam.imag) > 1e-6 * max(1.0, abs(lam))
+    mech = 1.0 - shares["magnetic"]
+    if shares["magnetic"] > 0.5:
+        return "electrical" if oscillatory else "electrical-real"
+    if shares["magnetic"] > 0.2 and oscillatory:
+        return "electromechanical"  # the drivetrain swinging on the motor's electromagnetic stiffness
+    if not oscillatory:
+        return "rigid-body" if shares["clutch"] + shares["axle_l"] + shares["axle_r"] < 0.5 * mech else "mechanical-real"
+    pot = {k: shares[k] for k in ("clutch", "axle_l", "axle_r")}
+    if pot["clutch"] > pot["axle_l"] + pot["axle_r"]:
+        return "clutch"
+    w3, w4, w2 = v[5], v[6], v[4]
+    gear = abs(model.chi * w2)
+    if np.real(w3 * np.conj(w4)) < 0 and gear < 0.5 * max(abs(w3), abs(w4)):
+        return "axle-antisymmetric"
+    return "drivetrain-symmetric"
+
+
+def modes(params, op: OperatingPoint | None = None):
+    """The eigenvalues of the linearized coupled system at the operating point, named by eigenvector.
+    Oscillatory modes appear once (positive frequency). Sorted by frequency."""
+    op = op or operating_point(params, scan=False)
+    model = _Model(params)
+    A = model.jacobian(op.x)
+    lam, vec = np.linalg.eig(A)
+    A0 = model.jacobian(op.x, creep_slope=False)
+    lam0, vec0 = np.linalg.eig(A0)
+    out = []
+    for j in range(lam.size):
+        if lam[j].imag < -1e-9 * max(1.0, abs(lam[j])):
+            continue
+        v = vec[:, j]
+        shares = _energy_shares(model, v)
+        name = _name(model, lam[j], v, shares)
+        # the same mode without the creep slope: the eigenvector most parallel to this one
+        overlap = np.abs(np.conj(vec0.T) @ v) / (np.linalg.norm(vec0, axis=0) * np.linalg.norm(v))
+        overlap[lam0.imag < -1e-9 * np.maximum(1.0, np.abs(lam0))] = 0.0
+        j0 = int(np.argmax(overlap))
+        mag = abs(lam[j])
+        out.append(Mode(name=name, eigenvalue=complex(lam[j]), frequency_Hz=abs(lam[j].imag) / (2 * math.pi),
+                        growth_rate=float(lam[j].real), damping_ratio=float(-lam[j].real / mag) if mag > 0 else math.nan,
+                        shares=shares, creep_growth_rate=float(lam[j].real - lam0[j0].real)))
+    out.sort(key=lambda m: (m.frequency_Hz, m.growth_rate))
+    # make names unique where two modes share a class
+    seen = {}
+    for m in out:
+        seen[m.name] = seen.get(m.name, 0) + 1
+    counters = {}
+    for m in out:
+        if seen[m.name] > 1:
+            counters[m.name] = counters.get(m.name, 0) + 1
+            m.name = f"{m.name}-{counters[m.name]}"
+    return out
+
+
+def axle_mode(mode_list):
+    for m in mode_list:
+        if m.name.startswith("axle-antisymmetric"):
+            return m
+    raise LookupError("no axle-antisymmetric mode found")
+
+
+def max_growth_rate(params):
+    """Largest real part over all modes [1/s]; NaN with the reason if there is no operating point."""
+    try:
+        op = operating_point(params, scan=False)
+    except NoOperatingPoint:
+        return math.nan
+    model = _Model(params)
+    return float(np.max(np.linalg.eigvals(model.jacobian(op.x)).real))
+
+
+# ----------------------------------------------------------------------------------------------
+# Critical values
+# ----------------------------------------------------------------------------------------------
+def _bisect(f, a, b, tol):
+    fa, fb = f(a), f(b)
+    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
+        return math.nan
+    for _ in range(80):
+        m = 0.5 * (a + b)
+        fm = f(m)
+        if abs(b - a) < tol:
+            break
+        if fa * fm <= 0:
+            b, fb = m, fm
+        else:
+            a, fa = m, fm
+    return 0.5 * (a + b)
+
+
+def axle_growth(params):
+    return axle_mode(modes(params)).growth_rate
+
+
+def critical_damping(params, c_max=1e4):
+    """The c2 = c3 [Nms/rad] at which the axle-antisymmetric mode becomes stable (growth rate 0)."""
+    def g(c):
+        return axle_growth(params.replace(drivetrain=dict(c2=c, c3=c)))
+    return _bisect(g, 0.0, c_max, 1e-6 * c_max)
+
+
+def critical_creep(params, s_lo=1e-3, s_hi=1.0, n=200):
+    """The nominal creeps s0 at which the axle mode's growth rate changes sign, on [s_lo, s_hi]."""
+    grid = np.linspace(s_lo, s_hi, n)
+
+    def g(s):
+        try:
+            return axle_growth(params.replace(track=dict(s0=float(s))))
+        except (NoOperatingPoint, LookupError):
+            return math.nan
+    values = [g(s) for s in grid]
+    out = []
+    for i in range(n - 1):
+        if np.isfinite(values[i]) and np.isfinite(values[i + 1]) and values[i] * values[i + 1] < 0:
+            out.append(_bisect(g, grid[i], grid[i + 1], 1e-7))
+    return out
+
+
+def parse_map(spec: str):
+    """``PARAM=start:stop:n`` with PARAM ``section.key`` or several joined by ``+`` (set to the same
+    value, e.g. ``drivetrain.c2+drivetrain.c3=0:300:61``) → (keys, values)."""
+    from .parameters import SECTIONS, _fields
+    if "=" not in spec:
+        raise ConfigError(f"--map {spec!r}: expected PARAM=start:stop:n, e.g. drivetrain.c2+drivetrain.c3=0:300:61")
+    lhs, rhs = spec.split("=", 1)
+    keys = []
+    for name in lhs.split("+"):
+        name = name.strip()
+        if "." not in name:
+            raise ConfigError(f"--map {spec!r}: parameter {name!r} must be section.key, e.g. drivetrain.c2")
+        section, key = name.split(".", 1)
+        if section not in SECTIONS or key not in _fields(SECTIONS[section]):
+            raise ConfigError(f"--map {spec!r}: unknown parameter {name!r}")
+        keys.append((section, key))
+    parts = rhs.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ConfigError(f"--map {spec!r}: range must be start:stop:n with n an integer >= 2") from None
+    if n < 2 or not (math.isfinite(start) and math.isfinite(stop)) or start == stop:
+        raise ConfigError(f"--map {spec!r}: range must be start:stop:n with start != stop and n >= 2")
+    return keys, np.linspace(start, stop, n)
+
+
+def stability_map(params, axes):
+    """Largest growth rate over a 1-D or 2-D grid. ``axes`` is a list of (keys, values)."""
+    def apply(p, keys, value):
+        over = {}
+        for section, key in keys:
+            over.setdefault(section, {})[key] = float(value)
+        return p.replace(**over)
+    if len(axes) == 1:
+        keys, values = axes[0]
+        return np.array([max_growth_rate(apply(params, keys, v)) for v in values])
+    (k1, v1), (k2, v2) = axes
+    out = np.empty((v2.size, v1.size))
+    for i, b in enumerate(v2):
+        pb = apply(params, k2, b)
+        for j, a in enumerate(v1):
+            out[i, j] = max_growth_rate(apply(pb, k1, a))
+    return out
