@@ -353,6 +353,38 @@ def write_csv(path, rows):
             fh.write(",".join(repr(r[k]) if isinstance(r[k], float) else str(r[k]) for k in keys) + "\n")
 
 
+def stability_section(params):
+    """The eigenvalue answer to the paper's question whether damping decides self-excitation."""
+    from . import stability as st
+    lines = ["## Does damping decide whether self-excitation occurs? The eigenvalue answer", "",
+             "From the linearized coupled system at the operating point (`wheelset-drive stability`, "
+             "`models/stability.py`): the axle-antisymmetric mode's growth rate, and the damping c2 = c3 at "
+             "which it becomes stable, for each stiffness of Table 3.", "",
+             "| k2 = k3 [Nm/rad] | axle mode [Hz] | growth rate at c2 = 50 [1/s] | of which from the creep slope [1/s] | "
+             "critical c2 = c3 [Nms/rad] |", "|---|---|---|---|---|"]
+    try:
+        for k in PAPER_STIFFNESS:
+            p = params.replace(drivetrain=dict(k2=k, k3=k, c2=BASE_C, c3=BASE_C))
+            axle = st.axle_mode(st.modes(p))
+            lines.append(f"| {k:g} | {axle.frequency_Hz:.2f} | {axle.growth_rate:.4g} | {axle.creep_growth_rate:.4g} | "
+                         f"{st.critical_damping(p):.1f} |")
+        base = params.replace(drivetrain=dict(k2=BASE_K, k3=BASE_K, c2=BASE_C, c3=BASE_C))
+        s_crit = st.critical_creep(base)
+        op = st.operating_point(base)
+        lines += ["", f"Base case: the creep's slope gives the axle mode r²·N/V·dμ/ds = "
+                      f"{st._Model(base).creep_damping(op.x[5]):.1f} Nms/rad of damping per wheel at the operating "
+                      f"creep {op.creep_l:.4g}. The critical damping does not depend on the stiffness: with equal wheels "
+                      f"the axle mode is stable exactly when c2 exceeds minus that value, whatever k2. So within the "
+                      f"paper's range (50–200 Nms/rad) damping does not decide; the operating point on the adhesion "
+                      f"curve does.", "",
+                  "Critical nominal creep s0 for the base case (c2 = c3 = 50): the axle mode is unstable for s0 between "
+                  + " and ".join(f"{s:.4g}" for s in s_crit) + " (the falling branch of the adhesion curve, where "
+                  "−r²·N/V·dμ/ds exceeds c2), stable outside."]
+    except (st.NoOperatingPoint, LookupError) as exc:
+        lines += ["", f"Not available for this parameter set: {exc}"]
+    return lines
+
+
 def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections=()):
     """Run the seven variants, write figures, tables and the report. Returns (rows, table, failures)."""
     import time
@@ -380,8 +412,8 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     write_csv(out_dir / "table3.csv", table)
     write_csv(out_dir / "variants.csv", rows)
     (out_dir / "config.toml").write_text(params.to_toml(), encoding="utf-8")
-    write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0,
-                 extra_sections)
+    sections = [stability_section(params), *extra_sections]
+    write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0, sections)
     return rows, table, failures, claim_list
 
 

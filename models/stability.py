@@ -262,6 +262,13 @@ def operating_point(params, scan=True) -> OperatingPoint:
                 f"breakdown slip {100 * s_break:.1f} %, where the motor gives at most {T_break / 1e3:.4g} kNm: "
                 f"the demanded torque exceeds the breakdown torque")
         omega = _bisect_root(g, w_sync, edge, g_sync, tol)
+        if abs(g(omega)) > 1e-6 * abs(T_break):
+            s_jump = (model.r * model.chi * omega - model.V) / model.V
+            raise NoOperatingPoint(
+                f"no operating point on the motor's stable branch: the torque balance changes sign only across the "
+                f"jump of the adhesion law at creep {s_jump:.3g} (the wheels would stick there), because the creep "
+                f"torque reflected to the motor, {-g_sync / 1e3:.4g} kNm at synchronous speed, exceeds the motor's "
+                f"breakdown torque {T_break / 1e3:.4g} kNm (slip {100 * s_break:.1f} %)")
     others = []
     if scan:
         grid = w_sync * (1.0 - np.linspace(-0.05, 0.999, 3000))
@@ -269,7 +276,7 @@ def operating_point(params, scan=True) -> OperatingPoint:
         for i in range(grid.size - 1):
             if f[i] * f[i + 1] < 0.0:
                 root = _bisect_root(g, grid[i], grid[i + 1], f[i], tol)
-                if abs(root - omega) > 1e-9 * w_sync:
+                if abs(root - omega) > 1e-9 * w_sync and abs(g(root)) < 1e-6 * abs(T_break):
                     others.append(float(root))
     x = _equilibrium_from_speed(model, omega)
     for _ in range(8):  # polish on all 11 equations

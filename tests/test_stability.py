@@ -1,0 +1,177 @@
+"""Operating point and eigenvalues of the coupled system (issue 5)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from models import DriveParameters, simulate
+from models import stability as st
+from models.adhesion import EQ4_DRY, EQ4_WET, POLACH_SETS, PolachLaw
+from models.cli import main
+
+
+@pytest.mark.parametrize("law", [EQ4_DRY, EQ4_WET, PolachLaw(**POLACH_SETS["polach-dry"], Q=47357.5),
+                                 PolachLaw(**POLACH_SETS["polach-wet"], Q=47357.5)], ids=lambda l: l.name)
+@pytest.mark.parametrize("s", [0.003, 0.02, 0.2, 0.6, -0.1])
+def test_analytic_creep_slopes_match_finite_differences(law, s):
+    from models.adhesion import law_dmu
+    w, h = 5.78 * s, 1e-7
+    mu_s, mu_w = law_dmu(law.kind, s, w, law.coefficients)
+    assert mu_s == pytest.approx((law.mu(s + h, w) - law.mu(s - h, w)) / (2 * h), rel=1e-5, abs=1e-7)
+    assert mu_w == pytest.approx((law.mu(s, w + h) - law.mu(s, w - h)) / (2 * h), rel=1e-5, abs=1e-7)
+
+
+@pytest.mark.parametrize("adhesion", ["dry", "polach-dry"])
+def test_jacobian_matches_finite_differences(adhesion):
+    p = DriveParameters().replace(track=dict(adhesion=adhesion),
+                                  drivetrain=dict(k2=3e7, c3=80.0, I_kr=70.0))
+    op = st.operating_point(p)
+    model = st._Model(p)
+    J = model.jacobian(op.x)
+    Jn = np.zeros_like(J)
+    for j in range(11):
+        h = 1e-6 * max(1.0, abs(op.x[j]))
+        xp, xm = op.x.copy(), op.x.copy()
+        xp[j] += h
+        xm[j] -= h
+        Jn[:, j] = (model.rhs(xp) - model.rhs(xm)) / (2 * h)
+    assert np.max(np.abs(J - Jn)) < 1e-6 * np.max(np.abs(J))
+
+
+def test_operating_point_balances_torques_and_matches_equivalent_circuit(base):
+    op = st.operating_point(base)
+    chi = base.drivetrain.chi
+    assert op.T_motor == pytest.approx(chi * (op.T_creep_l + op.T_creep_r), rel=1e-10)
+    assert op.T_motor == pytest.approx(base.motor.steady_state_torque(op.omega_motor), rel=1e-9)
+    law = base.adhesion_law()
+    V, r, N = base.V, base.wheelset.r, base.normal_force
+    assert op.T_creep_l == pytest.approx(r * N * law.mu(op.creep_l, op.creep_l * V), rel=1e-12)
+    assert op.creep_l == pytest.approx((r * chi * op.omega_motor - V) / V, rel=1e-10)
+    assert op.P_el == pytest.approx(base.motor.steady_state_power(op.omega_motor), rel=1e-9)
+
+
+def test_operating_point_matches_long_simulation():
+    """A stable case (dry, s0 = 0.01: the rising branch) from the magnetised synchronous start, 6 s:
+    the reference run's final state is the operating point, to 1e-6. (h = 5e-5: at 1e-4 RK4's own error
+    in the 60 Hz currents, ~(ω_e·h)⁴, is about 1e-6.)"""
+    p = DriveParameters().replace(track=dict(s0=0.01), initial=dict(currents="steady-state", twist0=0.0),
+                                  simulation=dict(t_end=6.0, h=5e-5, output_dt=1e-3))
+    op = st.operating_point(p)
+    assert max(m.growth_rate for m in st.modes(p, op)) < -1.0
+    ts = simulate(p, "reference", progress=False).timeseries
+    t = ts.t[-1]
+    rot = np.exp(-1j * p.motor.omega_e * t)  # stationary → synchronous frame
+    I_s = complex(ts["i_s_alpha"][-1], ts["i_s_beta"][-1]) * rot
+    I_r = complex(ts["i_r_d"][-1], ts["i_r_q"][-1]) * rot
+    assert ts["omega_motor"][-1] == pytest.approx(op.omega_motor, rel=1e-6)
+    assert ts["omega_wheel_l"][-1] == pytest.approx(op.x[5], rel=1e-6)
+    assert ts["slip_l"][-1] == pytest.approx(op.creep_l, abs=1e-6 * (1 + op.creep_l))  # s = rω/V − 1
+    assert ts["T_motor"][-1] == pytest.approx(op.T_motor, rel=1e-6)
+    for got, want in ((I_s.real, op.x[7]), (I_s.imag, op.x[8]), (I_r.real, op.x[9]), (I_r.imag, op.x[10])):
+        assert got == pytest.approx(want, abs=1e-6 * abs(complex(op.x[7], op.x[8])))
+    clutch = ts["phi_motor"][-1] - ts["phi_pinion"][-1]
+    assert clutch == pytest.approx(op.x[0], rel=1e-6)
+
+
+@pytest.mark.parametrize("s0, c2", [(0.2, 50.0), (0.1, 300.0), (0.3, 20.0)])
+def test_axle_mode_equals_closed_form(s0, c2):
+    """Equal wheels: the antisymmetric subspace is invariant, so the axle mode solves exactly
+    I_kl·λ² + (c2 + c_creep)·λ + k2 = 0 with c_creep = r²·N·(∂μ/∂s / V + ∂μ/∂w)."""
+    p = DriveParameters().replace(track=dict(s0=s0), drivetrain=dict(c2=c2, c3=c2))
+    op = st.operating_point(p)
+    axle = st.axle_mode(st.modes(p, op))
+    d = p.drivetrain
+    law = p.adhesion_law()
+    w = op.creep_l * p.V
+    h = 1e-7
+    dmu = (law.mu(op.creep_l + h, w) - law.mu(op.creep_l - h, w)) / (2 * h)  # Eq. 4: no w dependence
+    c_creep = p.wheelset.r ** 2 * p.normal_force * dmu / p.V
+    c = c2 + c_creep
+    lam = (-c + np.sqrt(complex(c * c - 4 * d.I_kl * d.k2))) / (2 * d.I_kl)
+    assert axle.growth_rate == pytest.approx(lam.real, rel=1e-5)
+    assert axle.frequency_Hz == pytest.approx(abs(lam.imag) / (2 * math.pi), rel=1e-9)
+    # the creep's part of the growth rate is −c_creep/(2 I_kl)
+    assert axle.creep_growth_rate == pytest.approx(-c_creep / (2 * d.I_kl), rel=1e-5)
+
+
+def test_critical_damping_and_creep_match_closed_form(base):
+    op = st.operating_point(base)
+    c_creep = st._Model(base).creep_damping(op.x[5])
+    assert st.critical_damping(base) == pytest.approx(-c_creep, rel=1e-4)
+    lo, hi = st.critical_creep(base)
+    # at both critical creeps the axle mode's net damping c2 + c_creep vanishes
+    for s in (lo, hi):
+        p = base.replace(track=dict(s0=s))
+        op_s = st.operating_point(p)
+        assert st._Model(p).creep_damping(op_s.x[5]) == pytest.approx(-base.drivetrain.c2, rel=1e-3)
+    assert 0.015 < lo < 0.03 and 0.3 < hi < 0.45
+
+
+def _envelope_fit(ts, t0=0.3):
+    """Growth rate and frequency of the twist from its positive peaks after t0 (log-linear fit)."""
+    y, t = ts["twist"], ts.t
+    i = np.where((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]) & (t[1:-1] > t0))[0] + 1
+    # refine each peak by a parabola through three samples
+    a, b, c = y[i - 1], y[i], y[i + 1]
+    off = 0.5 * (a - c) / (a - 2 * b + c)
+    dt = t[1] - t[0]
+    tp = t[i] + off * dt
+    yp = b - 0.25 * (a - c) * off
+    growth = np.polyfit(tp, np.log(yp), 1)[0]
+    freq = (len(tp) - 1) / (tp[-1] - tp[0])
+    return growth, freq
+
+
+@pytest.mark.parametrize("solver", ["reference", "exudyn-rk4"])
+def test_simulated_growth_matches_axle_eigenvalue(solver):
+    """Dry, s0 = 0.2: start at the operating point with a 1e-6 rad twist seed; over 1.2 s the twist grows
+    ~150× and stays linear. Its envelope's growth rate and its frequency against the eigenvalue."""
+    p = DriveParameters().replace(initial=dict(state="operating-point", twist0=1e-6),
+                                  simulation=dict(t_end=1.2, output_dt=1e-4))
+    axle = st.axle_mode(st.modes(p))
+    ts = simulate(p, solver, progress=False).timeseries
+    growth, freq = _envelope_fit(ts)
+    assert growth == pytest.approx(axle.growth_rate, rel=0.05)
+    assert freq == pytest.approx(axle.frequency_Hz, rel=0.01)
+    assert np.abs(ts["twist"]).max() < 1e-3  # still linear
+
+
+def test_no_operating_point_is_reported_with_the_reason(tmp_path, capsys):
+    p = DriveParameters().replace(wheelset=dict(Q=2.0e6))  # creep demand far beyond breakdown
+    with pytest.raises(st.NoOperatingPoint, match="breakdown torque"):
+        st.operating_point(p)
+    assert math.isnan(st.max_growth_rate(p))
+    cfg = tmp_path / "heavy.toml"
+    cfg.write_text("[wheelset]\nQ = 2.0e6\n")
+    assert main(["stability", str(cfg), "--out", str(tmp_path / "o")]) == 1
+    assert "breakdown torque" in capsys.readouterr().err
+    doc = json.loads((tmp_path / "o" / "operating_point.json").read_text())
+    assert doc["exists"] is False and "breakdown" in doc["reason"]
+
+
+def test_stability_command_writes_eigenvalues_and_map(tmp_path, capsys):
+    from pathlib import Path
+    base = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
+    out = tmp_path / "stab"
+    code = main(["stability", str(base), "--out", str(out), "--map", "drivetrain.c2+drivetrain.c3=0:1000:6",
+                 "--map", "track.s0=0.05:0.4:4"])
+    assert code == 0
+    header = (out / "eigenvalues.csv").read_text().splitlines()[0]
+    assert header == "mode,frequency_Hz,growth_rate_1_per_s,damping_ratio"
+    names = [line.split(",")[0] for line in (out / "eigenvalues.csv").read_text().splitlines()[1:]]
+    assert "axle-antisymmetric" in names and "clutch" in names and "drivetrain-symmetric" in names
+    doc = json.loads((out / "operating_point.json").read_text())
+    assert doc["exists"] and doc["axle_mode"]["growth_rate_1_per_s"] > 0
+    rows = (out / "stability_map.csv").read_text().splitlines()
+    assert len(rows) == 1 + 24 and (out / "stability_map.png").exists()
+
+
+@pytest.mark.parametrize("spec, words", [("c2=0:1:3", "section.key"), ("drivetrain.c9=0:1:3", "unknown parameter"),
+                                         ("drivetrain.c2=0:1", "start:stop:n"), ("drivetrain.c2=1:1:3", "start != stop"),
+                                         ("drivetrain.c2", "PARAM=start:stop:n")])
+def test_bad_map_is_refused_before_work(spec, words, capsys):
+    from pathlib import Path
+    base = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
+    assert main(["stability", str(base), "--map", spec]) == 2
+    assert words in capsys.readouterr().err
