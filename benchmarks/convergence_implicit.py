@@ -11,7 +11,7 @@ import numpy as np
 from models import DriveParameters, simulate
 from models.timeseries import twist_amplitude
 
-CASE = dict(simulation=dict(t_end=1.0, output_dt=1e-3), initial=dict(currents="steady-state", twist0=1e-5))
+CASE = dict(simulation=dict(t_end=1.0, output_dt=2e-4), initial=dict(currents="steady-state", twist0=1e-5))
 
 
 def errors(result, ref):

@@ -55,18 +55,20 @@ import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSys
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, NodeGenericODE1, NodePointGround,
                                   ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
-                                  ObjectConnectorCoordinateSpringDamperExt, ObjectGenericODE1,
+                                  ObjectConnectorCoordinateSpringDamperExt, ObjectGenericODE1, ObjectGenericODE2,
+                                  NodeGenericODE2,
                                   ObjectRotationalMass1D, SensorNode, SensorObject, SensorUserFunction)
 
 from electric.motor import park_didt, park_power, park_torque
 
 from .adhesion import KIND_EQ4, law_mu
 from .reference import CURRENT_LIMIT, OMEGA_LIMIT
-from .timeseries import COLUMNS, INDEX, TimeSeries
+from .timeseries import TimeSeries, derived_columns
 
 OVT = exu.OutputVariableType
 esym = exu.symbolic
 CREEP_FUNCTIONS = ("symbolic", "python")
+MOTOR_FORMS = ("charges", "ode1")
 GEAR_FORMS = ("reduced", "constraint")
 #: The ODE1 node's coordinates.
 MOTOR_COORDINATES = ("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q", "E_el")
@@ -98,6 +100,8 @@ class DriveItems:
     sensors: dict = field(default_factory=dict)
     vehicle_node: object = None
     symbolic: list = field(default_factory=list)  # keeps symbolic user functions alive
+    motor: str = "charges"
+    params: object = None  # the DriveParameters the drive was built with
 
     @property
     def ode2_nodes(self):
@@ -106,8 +110,8 @@ class DriveItems:
         return [self.nodes[n] for n in names if self.nodes.get(n) is not None]
 
 
-def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="symbolic", sensors=True,
-              progress=None) -> DriveItems:
+def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", creep_function="symbolic",
+              sensors=True) -> DriveItems:
     """Add the drive of ``params`` to ``mbs``; return the item indices. No assembly, no solve.
 
     ``gear``: ``"reduced"`` (explicit solvers) or ``"constraint"`` (implicit solvers), see module doc.
@@ -126,7 +130,9 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="sy
     d = params.drivetrain
     chi = d.chi
     y0 = params.initial_state()  # φ1..φ4, φ̇1..φ̇4, currents
-    items = DriveItems(gear=gear, vehicle_node=vehicle_node)
+    if motor not in MOTOR_FORMS:
+        raise ValueError(f"motor = {motor!r}: allowed: {', '.join(MOTOR_FORMS)}")
+    items = DriveItems(gear=gear, vehicle_node=vehicle_node, motor=motor, params=params)
 
     def inertia(name, J, phi0, omega0, node=None):
         if node is None:
@@ -167,11 +173,50 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, creep_function="sy
     else:
         items.objects["gear_mesh"] = None
 
-    _add_motor(mbs, params, items, n_rotor, y0[8:12])
+    if motor == "charges":
+        _add_motor_charges(mbs, params, items, n_rotor, y0[8:12])
+    else:
+        _add_motor(mbs, params, items, n_rotor, y0[8:12])
     _add_creep(mbs, params, items, n_wheel_l, n_wheel_r, vehicle_node, creep_function)
     if sensors:
-        _add_sensors(mbs, params, items, progress)
+        _add_sensors(mbs, params, items)
     return items
+
+
+def _add_motor_charges(mbs, params, items, n_rotor, currents0):
+    """The motor as electrical charges: Eq. (5) is L·q̈ + R(φ̇₁)·q̇ = u(t) for charge coordinates q with
+    q̇ = (i_s_alpha, i_s_beta, i_r_d, i_r_q) — second-order equations with the constant inductance
+    matrix as mass matrix (the Lagrange form of the circuit equations). One ``ObjectGenericODE2`` on the
+    rotor node and a ``NodeGenericODE2`` of charges carries Eqs. (5)–(7); its force function reads only
+    its own nodes (rotor speed, currents), so it can be an Exudyn symbolic user function, evaluated in
+    C++. A fifth unit-mass coordinate with force p_el integrates Eq. (7): its velocity is ∫p_el dt."""
+    km = params.motor.k
+    Rs, Rr, p, M, Lrr, u_amp, omega_e = km[0], km[1], km[2], km[3], km[5], km[6], km[7]
+    L = params.motor.inductance_matrix()
+    n_motor = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * 5, initialCoordinates=[0.0] * 5,
+                                          initialCoordinates_t=list(currents0) + [0.0],
+                                          numberOfODE2Coordinates=5, name="motor"))
+    items.nodes["motor"] = n_motor
+    mass = np.zeros((6, 6))
+    mass[1:5, 1:5] = L
+    mass[5, 5] = 1.0
+
+    def motor_force(mbs, t, itemNumber, q, q_t):
+        q_t.SetVector([0.0] * 6)  # the recorder creates the argument vectors empty: give them their size
+        omega = q_t[0]
+        ia, ib, ird, irq = q_t[1], q_t[2], q_t[3], q_t[4]
+        ua = u_amp * esym.cos(omega_e * t)
+        ub = u_amp * esym.sin(omega_e * t)
+        p_omega = p * omega
+        return [p * M * (ib * ird - ia * irq),                                  # Eq. (6) on the rotor
+                ua - Rs * ia, ub - Rs * ib,                                     # Eq. (5), u − R(φ̇₁)·i
+                -(M * p_omega * ib + Rr * ird + p_omega * Lrr * irq),
+                M * p_omega * ia + p_omega * Lrr * ird - Rr * irq,
+                ua * ia + ub * ib]                                              # Eq. (7) integrand
+    uf = CreateSymbolicUserFunction(mbs, motor_force, "forceUserFunction", itemTypeName="ObjectGenericODE2")
+    items.symbolic.append(uf)
+    items.objects["motor"] = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[n_rotor, n_motor], massMatrix=mass,
+                                                             forceUserFunction=uf, name="motor"))
 
 
 def _add_motor(mbs, params, items, n_rotor, currents0):
@@ -308,7 +353,11 @@ def _symbolic_creep(mbs, law, r, rN, V):
                                       itemTypeName="ObjectConnectorCoordinateSpringDamper")
 
 
-def _add_sensors(mbs, params, items, progress):
+def _add_sensors(mbs, params, items):
+    """Exudyn's own sensors, stored in memory: angle and speed of the rotor, pinion and both wheels, the
+    motor coordinates (currents and ∫p_el dt) and the creep connectors' torques; with a vehicle node, its
+    speed. The remaining columns (twist, T_motor, p_el, creep) follow from these by the formulas of
+    ``models.timeseries.derived_columns``; no Python sensor function slows the run."""
     def node_sensor(node, ovt, name):
         return mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=ovt, storeInternal=True,
                                         writeToFile=False, name=name))
@@ -317,88 +366,54 @@ def _add_sensors(mbs, params, items, progress):
     for part, col in (("rotor", "motor"), ("pinion", "pinion"), ("wheel_l", "wheel_l"), ("wheel_r", "wheel_r")):
         s["phi_" + col] = node_sensor(items.nodes[part], OVT.Coordinates, "phi_" + col)
         s["omega_" + col] = node_sensor(items.nodes[part], OVT.Coordinates_t, "omega_" + col)
-    s["motor"] = node_sensor(items.nodes["motor"], OVT.Coordinates, "motor_coordinates")
+    motor_output = OVT.Coordinates_t if items.motor == "charges" else OVT.Coordinates
+    s["motor"] = node_sensor(items.nodes["motor"], motor_output, "motor_coordinates")
     for side in ("l", "r"):
         s["T_creep_" + side] = mbs.AddSensor(SensorObject(
             objectNumber=items.objects["creep_" + side], outputVariableType=OVT.Force, storeInternal=True,
             writeToFile=False, name="T_creep_" + side))
-
-    km = params.motor.k
-    r = params.wheelset.r
-    V_const = params.V
-    vehicle_node = items.vehicle_node
-    value = mbs.GetSensorValues
-
-    n_wheel_l, n_wheel_r = items.nodes["wheel_l"], items.nodes["wheel_r"]
-
-    def twist(mbs, t, sensorNumbers, factors, configuration):
-        # the creep functions may be symbolic and cannot stop a run: the wheels are checked here
-        for name, node in (("omega_wheel_l", n_wheel_l), ("omega_wheel_r", n_wheel_r)):
-            omega = mbs.GetNodeOutput(node, OVT.Coordinates_t)
-            if not abs(omega) < OMEGA_LIMIT:
-                raise _Diverged(name, t, omega)
-        if progress is not None:
-            progress(t)
-        return [value(sensorNumbers[0]) - value(sensorNumbers[1])]
-
-    def torque_and_power(mbs, t, sensorNumbers, factors, configuration):
-        ia, ib, ird, irq = value(sensorNumbers[0]).tolist()[:4]
-        we_t = km[7] * t
-        return [park_torque(ia, ib, ird, irq, km),
-                park_power(km[6] * math.cos(we_t), km[6] * math.sin(we_t), ia, ib)]
-
-    def slip(mbs, t, sensorNumbers, factors, configuration):
-        V = V_const if vehicle_node is None else mbs.GetNodeOutput(vehicle_node, OVT.Coordinates_t)
-        return [(r * value(sensorNumbers[0]) - V) / V, (r * value(sensorNumbers[1]) - V) / V]
-
-    def uf_sensor(sources, function, name):
-        return mbs.AddSensor(SensorUserFunction(sensorNumbers=sources, factors=[], sensorUserFunction=function,
-                                                storeInternal=True, writeToFile=False, name=name))
-
-    s["twist"] = uf_sensor([s["phi_wheel_l"], s["phi_wheel_r"]], twist, "twist")
-    s["T_motor_p_el"] = uf_sensor([s["motor"]], torque_and_power, "T_motor_p_el")
-    s["slip"] = uf_sensor([s["omega_wheel_l"], s["omega_wheel_r"]], slip, "slip")
+    if items.vehicle_node is not None:
+        s["V"] = node_sensor(items.vehicle_node, OVT.Coordinates_t, "drive_vehicle_speed")
 
 
-def timeseries_from_sensors(mbs, items) -> tuple[TimeSeries, float]:
-    """The time series (one format for every solver) from the drive's sensors, and ∫p_el dt [J]."""
-    s = items.sensors
+def sensor_data(mbs, items) -> dict:
+    """The drive's stored sensor data, ``{name: array of rows [t, values...]}``."""
+    return {name: np.atleast_2d(np.asarray(mbs.GetSensorStoredData(sensor), dtype=float))
+            for name, sensor in items.sensors.items()}
 
-    def data(name):  # rows [t, values...]
-        return np.atleast_2d(np.asarray(mbs.GetSensorStoredData(s[name]), dtype=float))
 
-    first = data("phi_motor")
-    n = first.shape[0]
-    out = np.empty((n, len(COLUMNS)))
-    out[:, 0] = first[:, 0]
-    for col in ("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r",
-                "omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r", "twist"):
-        out[:, INDEX[col]] = data(col)[:n, 1]
-    motor = data("motor")[:n]
-    out[:, INDEX["i_s_alpha"]:INDEX["i_r_q"] + 1] = motor[:, 1:5]
-    tp = data("T_motor_p_el")[:n]
-    out[:, INDEX["T_motor"]] = tp[:, 1]
-    out[:, INDEX["p_el"]] = tp[:, 2]
-    out[:, INDEX["T_creep_l"]] = data("T_creep_l")[:n, 1]
-    out[:, INDEX["T_creep_r"]] = data("T_creep_r")[:n, 1]
-    sl = data("slip")[:n]
-    out[:, INDEX["slip_l"]] = sl[:, 1]
-    out[:, INDEX["slip_r"]] = sl[:, 2]
-    E_el = float(motor[-1, 5]) if n else 0.0
-    return TimeSeries(out), E_el
+def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSeries, float]:
+    """The time series (one format for every solver) from the drive's sensors, and ∫p_el dt [J].
+    ``params`` defaults to the parameters the drive was built with; ``data`` to :func:`sensor_data`."""
+    params = params or items.params
+    data = data or sensor_data(mbs, items)
+    n = min(len(d) for d in data.values())
+    t = data["phi_motor"][:n, 0]
+    states = np.empty((n, 12))
+    for j, col in enumerate(("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r",
+                             "omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r")):
+        states[:, j] = data[col][:n, 1]
+    states[:, 8:12] = data["motor"][:n, 1:5]
+    V = data["V"][:n, 1] if "V" in data else None
+    ts = derived_columns(params, t, states, creep_torques=(data["T_creep_l"][:n, 1], data["T_creep_r"][:n, 1]), V=V)
+    E_el = float(data["motor"][n - 1, 5]) if n else 0.0
+    return ts, E_el
 
 
 # ----------------------------------------------------------------------------------------------
 # Linearized mechanics
 # ----------------------------------------------------------------------------------------------
-def reduction_matrix(items, chi):
-    """T with q_nodes = T·(φ1, φ2, φ3, φ4) for the drive's ODE2 nodes (5 in the constraint form)."""
-    if items.gear == "constraint":
-        T = np.zeros((5, 4))
-        T[0, 0] = T[1, 1] = T[3, 2] = T[4, 3] = 1.0
-        T[2, 1] = chi
-        return T
-    return np.eye(4)
+def reduction_matrix(mbs, items, chi, size):
+    """T with q_ODE2 = T·(φ1, φ2, φ3, φ4) on the drive's mechanical coordinates (rows of other ODE2
+    coordinates, such as the motor's charges, are zero). ``size`` is the system's number of ODE2
+    coordinates; the system must be assembled."""
+    T = np.zeros((size, 4))
+    for node, col, factor in ((items.nodes["rotor"], 0, 1.0), (items.nodes["pinion"], 1, 1.0),
+                              (items.nodes["gear"], 1, chi), (items.nodes["wheel_l"], 2, 1.0),
+                              (items.nodes["wheel_r"], 3, 1.0)):
+        if node is not None:
+            T[mbs.GetNodeODE2Index(node), col] = factor
+    return T
 
 
 def settings_for(items):
@@ -431,7 +446,7 @@ def linearized_mechanics(mbs, items, params, include_creep=False):
         if not include_creep:
             for obj in creep:
                 mbs.SetObjectParameter(obj, "activeConnector", True)
-    T = reduction_matrix(items, params.drivetrain.chi)
+    T = reduction_matrix(mbs, items, params.drivetrain.chi, M.shape[0])
     return T.T @ M @ T, T.T @ K @ T, T.T @ D @ T
 
 
@@ -442,26 +457,54 @@ SOLVER_FORMS = {"exudyn-rk4": ("reduced", exu.DynamicSolverType.RK44),
                 "exudyn-implicit": ("constraint", exu.DynamicSolverType.TrapezoidalIndex2)}
 
 
-def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic"):
-    """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference."""
+CHUNK_SECONDS = 0.5  # simulated time per SolveDynamic call: progress and divergence checks in between
+
+
+def _first_bad_row(ts):
+    """Index of the first row with a non-finite value or a state beyond the physical bounds, else None."""
+    from .reference import ANGLE_LIMIT
+    from .timeseries import INDEX
+    bad = ~np.all(np.isfinite(ts.data), axis=1)
+    for cols, limit in ((("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r"), ANGLE_LIMIT),
+                        (("omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r"), OMEGA_LIMIT),
+                        (("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q"), CURRENT_LIMIT)):
+        for c in cols:
+            with np.errstate(invalid="ignore"):
+                bad |= ~(np.abs(ts.data[:, INDEX[c]]) < limit)
+    rows = np.nonzero(bad)[0]
+    if not rows.size:
+        return None, None
+    i = int(rows[0])
+    row = ts.data[i]
+    for c in ("omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r", "i_s_alpha", "i_s_beta", "i_r_d",
+              "i_r_q", "phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r"):
+        v = row[INDEX[c]]
+        limit = OMEGA_LIMIT if c.startswith("omega") else CURRENT_LIMIT if c.startswith("i_") else ANGLE_LIMIT
+        if not abs(v) < limit:
+            return i, (c, v)
+    return i, ("a derived column", math.nan)
+
+
+def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic", motor="charges"):
+    """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference.
+
+    The run is solved in pieces of ``CHUNK_SECONDS`` (``updateInitialValues`` carries the state over;
+    RK4 is a one-step method, so the result is the same), which gives progress and a divergence check
+    without any per-step Python call. ``motor``: ``"charges"`` (symbolic, fast) or ``"ode1"`` (Python)."""
     from .simulate import Progress, SimulationDiverged, SimulationResult, _steps
 
     gear, solver_type = SOLVER_FORMS[solver]
     sim = params.simulation
     n_steps, stride = _steps(params)
-    bar = Progress(solver, sim.t_end, enabled=progress)
+    bar = Progress(solver, n_steps, enabled=progress)
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    items = add_drive(mbs, params, gear=gear, creep_function=creep_function,
-                      progress=bar.update if progress else None)
+    items = add_drive(mbs, params, gear=gear, creep_function=creep_function, motor=motor)
     mbs.Assemble()
 
     ss = settings_for(items)
     ti = ss.timeIntegration
-    ti.endTime = n_steps * sim.h
-    ti.numberOfSteps = n_steps
-    ti.initialStepSize = sim.h
     ti.automaticStepSize = False
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
@@ -472,22 +515,48 @@ def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symboli
         ti.newton.relativeTolerance = 1e-10
         ti.newton.absoluteTolerance = 1e-10
 
-    t0 = time.perf_counter()
+    chunk = max(stride, (int(round(CHUNK_SECONDS / sim.h)) // stride) * stride)
+    pieces = []
     failure = None
-    try:
-        ok = mbs.SolveDynamic(ss, solverType=solver_type)
-        if not ok:
-            failure = "the solver reported failure (Newton did not converge)"
-    except exu.ExudynError as exc:
-        cause = exc.__cause__
-        failure = (f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
-                   if isinstance(cause, _Diverged) else f"{type(exc).__name__}: {exc}")
+    done = 0
+    t0 = time.perf_counter()
+    while done < n_steps and failure is None:
+        n = min(chunk, n_steps - done)
+        ti.startTime = done * sim.h
+        ti.endTime = (done + n) * sim.h
+        ti.numberOfSteps = n
+        ti.initialStepSize = sim.h
+        try:
+            ok = mbs.SolveDynamic(ss, solverType=solver_type, updateInitialValues=True)
+            if not ok:
+                failure = "the solver reported failure (Newton did not converge)"
+        except exu.ExudynError as exc:
+            cause = exc.__cause__
+            failure = (f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
+                       if isinstance(cause, _Diverged) else f"{type(exc).__name__}: {exc}")
+        data = sensor_data(mbs, items)
+        if pieces:  # each piece starts with the previous one's last row
+            data = {k: v[1:] for k, v in data.items()}
+        pieces.append(data)
+        done += n
+        bar.update(done)
+        if failure is None:
+            piece_ts, _ = timeseries_from_sensors(mbs, items, params, data)
+            bad, what = _first_bad_row(piece_ts)
+            if bad is not None:
+                failure = f"{what[0]} = {what[1]!r} left the physical range at t = {piece_ts.t[bad]:.6g} s"
     wall = time.perf_counter() - t0
     bar.close()
-    ts, E_el = timeseries_from_sensors(mbs, items)
-    if failure is None and not np.all(np.isfinite(ts.data)):
-        failure = "non-finite values in the results"
-    steps = int(round(mbs.systemData.GetTime() / sim.h)) if failure else n_steps
+    merged = {k: np.concatenate([p[k] for p in pieces if len(p[k])], axis=0) for k in pieces[0]}
+    ts, E_el = timeseries_from_sensors(mbs, items, params, merged)
+    steps = n_steps
+    if failure is not None:
+        bad, _ = _first_bad_row(ts)
+        if bad is not None:  # keep what is finite and physical
+            ts = TimeSeries(ts.data[:bad])
+            keep = {k: v[:bad] for k, v in merged.items()}
+            E_el = float(keep["motor"][-1, 5]) if bad else 0.0
+        steps = int(round(ts.t[-1] / sim.h)) if len(ts) else 0
     result = SimulationResult(params, ts, solver, steps, wall, E_el)
     if failure:
         result.status = "diverged"

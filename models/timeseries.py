@@ -66,11 +66,18 @@ class TimeSeries:
         return cls(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2))
 
 
-def derived_columns(params, t, states) -> TimeSeries:
+def derived_columns(params, t, states, creep_torques=None, V=None) -> TimeSeries:
     """Assemble the full time series from times ``t`` (n,) and ``states`` (n, 12): twist, motor torque
-    (Eq. 6), creep (Eq. 3, MODEL-NOTES 6), creep torques r·μ·N (Eq. 2, MODEL-NOTES 5), p_el (Eq. 7)."""
+    (Eq. 6), creep (Eq. 3, MODEL-NOTES 6), creep torques r·μ·N (Eq. 2, MODEL-NOTES 5), p_el (Eq. 7).
+    ``creep_torques`` (left, right), when a solver measured them, are taken as given; ``V`` (n,) is the
+    vehicle speed where it is not the constant of the parameters."""
     t = np.asarray(t, dtype=float)
     states = np.asarray(states, dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverged run's rows are cut off by the caller
+        return _derived(params, t, states, creep_torques, V)
+
+
+def _derived(params, t, states, creep_torques, V):
     n = t.shape[0]
     out = np.empty((n, len(COLUMNS)))
     out[:, 0] = t
@@ -82,14 +89,18 @@ def derived_columns(params, t, states) -> TimeSeries:
     out[:, INDEX["T_motor"]] = k[2] * k[3] * (ib * ird - ia * irq)  # Eq. (6), as electric.park_torque
     wt = k[7] * t
     out[:, INDEX["p_el"]] = k[6] * (np.cos(wt) * ia + np.sin(wt) * ib)  # Eq. (7) integrand
-    r, V, N = params.wheelset.r, params.V, params.normal_force
+    r, N = params.wheelset.r, params.normal_force
+    V = params.V if V is None else np.asarray(V, dtype=float)
     law = params.adhesion_law()
-    for col_slip, col_T, j in (("slip_l", "T_creep_l", 6), ("slip_r", "T_creep_r", 7)):
+    for side, (col_slip, col_T, j) in enumerate((("slip_l", "T_creep_l", 6), ("slip_r", "T_creep_r", 7))):
         w_slip = r * states[:, j] - V
         slip = w_slip / V
         out[:, INDEX[col_slip]] = slip
-        mu = np.fromiter((law.mu(si, wi) for si, wi in zip(slip, w_slip)), float, count=n)
-        out[:, INDEX[col_T]] = r * N * mu
+        if creep_torques is not None:
+            out[:, INDEX[col_T]] = creep_torques[side]
+        else:
+            mu = np.fromiter((law.mu(si, wi) for si, wi in zip(slip, w_slip)), float, count=n)
+            out[:, INDEX[col_T]] = r * N * mu
     return TimeSeries(out)
 
 

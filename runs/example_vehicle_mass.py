@@ -67,7 +67,7 @@ def main(argv=None):
     mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
 
     # 4. evaluate: the drive's time series plus the vehicle speed
-    ts, E_el = timeseries_from_sensors(mbs, drive)
+    ts, E_el = timeseries_from_sensors(mbs, drive)  # the drive's sensors; V(t) enters the creep columns
     speed = mbs.GetSensorStoredData(s_speed)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -13,13 +13,13 @@ from models.timeseries import twist_amplitude
 
 # Dry, s0 = 0.2, magnetised start, small seed: the axle mode grows through its linear phase for the
 # whole second, and the creep stays away from the jump of the dry law at s = 0 (docs/exudyn.md).
-CROSS_CHECK = dict(simulation=dict(t_end=1.0, output_dt=5e-4), initial=dict(currents="steady-state", twist0=1e-5))
+CROSS_CHECK = dict(simulation=dict(t_end=1.0, output_dt=2e-4), initial=dict(currents="steady-state", twist0=1e-5))
 
 
-def _build(params, gear):
+def _build(params, gear, motor="charges"):
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    items = add_drive(mbs, params, gear=gear)
+    items = add_drive(mbs, params, gear=gear, motor=motor)
     mbs.Assemble()
     return SC, mbs, items
 
@@ -56,8 +56,11 @@ def test_exudyn_undamped_eigenfrequencies_equal_hand_built(gear):
 
 @pytest.fixture(scope="module")
 def cross_check_runs():
+    from models import exudyn_drive
     p = DriveParameters().replace(**CROSS_CHECK)
-    return {solver: simulate(p, solver, progress=False) for solver in ("reference", "exudyn-rk4", "exudyn-implicit")}
+    runs = {solver: simulate(p, solver, progress=False) for solver in ("reference", "exudyn-rk4", "exudyn-implicit")}
+    runs["exudyn-rk4-ode1"] = exudyn_drive.simulate(p, "exudyn-rk4", progress=False, motor="ode1")
+    return runs
 
 
 def test_cross_check_case_is_dry_and_self_excited(cross_check_runs):
@@ -68,8 +71,11 @@ def test_cross_check_case_is_dry_and_self_excited(cross_check_runs):
     assert ts["slip_l"].min() > 0.05  # never near the jump of the dry law at s = 0
 
 
-def test_exudyn_rk4_equals_reference_at_same_step(cross_check_runs):
-    ref, exu_rk4 = cross_check_runs["reference"].timeseries, cross_check_runs["exudyn-rk4"].timeseries
+@pytest.mark.parametrize("run", ["exudyn-rk4", "exudyn-rk4-ode1"])
+def test_exudyn_rk4_equals_reference_at_same_step(cross_check_runs, run):
+    """Both motor forms: charges with a symbolic force function (the default) and the ODE1 node with
+    a Python right-hand side."""
+    ref, exu_rk4 = cross_check_runs["reference"].timeseries, cross_check_runs[run].timeseries
     assert len(ref) == len(exu_rk4)
     assert np.allclose(ref.t, exu_rk4.t, rtol=0, atol=1e-9)
     speed = np.max(np.abs(exu_rk4["omega_motor"] - ref["omega_motor"])) / np.max(np.abs(ref["omega_motor"]))
@@ -79,14 +85,14 @@ def test_exudyn_rk4_equals_reference_at_same_step(cross_check_runs):
     for col in ("T_motor", "T_creep_l", "slip_r", "p_el", "i_r_q"):
         scale = np.max(np.abs(ref[col]))
         assert np.max(np.abs(exu_rk4[col] - ref[col])) < 1e-6 * scale, col
-    assert cross_check_runs["exudyn-rk4"].E_el == pytest.approx(cross_check_runs["reference"].E_el, rel=1e-9)
+    assert cross_check_runs[run].E_el == pytest.approx(cross_check_runs["reference"].E_el, rel=1e-9)
 
 
-def test_exudyn_implicit_agrees_within_its_first_order_error(cross_check_runs):
-    """Exudyn's implicit solvers integrate ODE1 coordinates (the currents) to first order only.
-    benchmarks/convergence_implicit.py measured, at h = 1e-4 s: motor speed 4.8e-3, twist amplitude
-    1.5e-3 (relative), with the motor speed error halving as h halves. The tolerances below are those
-    measured errors with a factor of 2 margin; the second run checks that the error shrinks with h."""
+def test_exudyn_implicit_agrees_within_its_second_order_error(cross_check_runs):
+    """The trapezoidal rule is second order, the motor's charge coordinates included.
+    benchmarks/convergence_implicit.py (this case) measured at h = 1e-4 s: motor speed 3.9e-3, twist
+    amplitude 1.4e-2 (relative), each shrinking about 4x per halving of h. The tolerances are those
+    errors with a factor of 2 margin; the second run checks the order."""
     ref = cross_check_runs["reference"].timeseries
     imp = cross_check_runs["exudyn-implicit"]
     rk4 = cross_check_runs["exudyn-rk4"].timeseries
@@ -95,11 +101,11 @@ def test_exudyn_implicit_agrees_within_its_first_order_error(cross_check_runs):
         return np.max(np.abs(ts["omega_motor"] - ref["omega_motor"])) / np.max(np.abs(ref["omega_motor"]))
 
     e1 = speed_error(imp.timeseries)
-    assert e1 < 1e-2
-    assert twist_amplitude(imp.timeseries) == pytest.approx(twist_amplitude(ref), rel=5e-2)
-    assert twist_amplitude(imp.timeseries) == pytest.approx(twist_amplitude(rk4), rel=5e-2)
+    assert e1 < 8e-3
+    assert twist_amplitude(imp.timeseries) == pytest.approx(twist_amplitude(ref), rel=3e-2)
+    assert twist_amplitude(imp.timeseries) == pytest.approx(twist_amplitude(rk4), rel=3e-2)
     finer = simulate(imp.params.replace(simulation=dict(h=5e-5)), "exudyn-implicit", progress=False)
-    assert speed_error(finer.timeseries) < e1 / 1.4
+    assert speed_error(finer.timeseries) < e1 / 3
 
 
 def test_exudyn_divergence_stops_with_clear_error_and_keeps_data():
@@ -163,7 +169,7 @@ def test_python_and_symbolic_creep_give_the_same_run():
 def test_motor_user_function_equals_park_equations():
     """The ODE1 right-hand side (written inline for speed) against electric.InductionMotor."""
     p = DriveParameters()
-    SC, mbs, items = _build(p, "reduced")
+    SC, mbs, items = _build(p, "reduced", motor="ode1")
     rhs = mbs.GetObject(items.objects["motor"])["rhsUserFunction"]["function"]
     motor = p.motor
     omega = mbs.GetNodeOutput(items.nodes["rotor"], exu.OutputVariableType.Coordinates_t)
