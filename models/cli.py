@@ -234,6 +234,46 @@ def _write_map(out_dir, axes, grid):
     plt.close(fig)
 
 
+def cmd_sweep(args) -> int:
+    import time
+
+    from .sweep import run_sweep, variants
+
+    overrides = list(args.set or [])
+    if args.solver:
+        overrides.append(f'simulation.solver="{args.solver}"')
+    params = load_config(args.config, overrides)
+    if args.scheduler and args.dask_local:
+        raise ConfigError("--scheduler and --dask-local exclude each other: give one")
+    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-sweep")
+    _check_writable(out_dir)
+    n = len(variants(params, args.param or []))  # validates every variant before any run
+    t0 = time.perf_counter()
+    table, counts = run_sweep(params, args.param or [], out_dir, params.simulation.solver, jobs=args.jobs,
+                              keep_timeseries=args.timeseries, scheduler=args.scheduler,
+                              dask_local=args.dask_local, progress=not args.quiet)
+    wall = time.perf_counter() - t0
+    print(f"sweep: {n} variants ({counts['variants']} distinct), {counts['run']} run, {counts['skipped']} already "
+          f"complete, {counts['failed']} failed, {wall:.1f} s")
+    print(f"written: {out_dir}/sweep.csv and {out_dir}/variants/<key>/")
+    if counts["failed"]:
+        print(f"error: {counts['failed']} variants failed; their rows in sweep.csv give the error", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _positive_int(flag):
+    def parse(value):
+        try:
+            n = int(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{flag} {value!r}: must be an integer >= 1") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{flag} {value!r}: must be an integer >= 1")
+        return n
+    return parse
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wheelset-drive",
@@ -278,6 +318,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="map the largest growth rate over PARAM (section.key, or keys joined by + to vary "
                         "together, e.g. drivetrain.c2+drivetrain.c3=0:1000:41); give twice for a 2-D map")
     p.set_defaults(func=cmd_stability)
+
+    p = sub.add_parser("sweep", help="run many variants (resumable), on processes or a Dask cluster")
+    p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
+    p.add_argument("--param", action="append", metavar="NAME=VALUES",
+                   help="swept parameter: NAME=v1,v2,... or NAME=start:stop:n; NAME is key or section.key, keys "
+                        "joined by + vary together (k2+k3=1e7,2e7); repeat for a Cartesian product")
+    p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
+    p.add_argument("--solver", choices=SOLVERS, help="solver (default: simulation.solver of the config)")
+    p.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1, help="parallel processes (default: cores)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-sweep); rerun to resume")
+    p.add_argument("--timeseries", action="store_true", help="also write each variant's timeseries.csv")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)")
+    p.add_argument("--dask-local", type=_positive_int("--dask-local"), metavar="N",
+                   help="run on a local Dask cluster of N worker processes")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=cmd_sweep)
     return parser
 
 

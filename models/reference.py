@@ -69,6 +69,15 @@ def _mu(kind, s, w, c):
 
 
 @njit(cache=True)
+def mu_vector(kind, s, w, c):
+    """μ of the law ``kind`` over arrays of creep ``s`` and slip velocity ``w`` (compiled)."""
+    out = np.empty(s.shape[0])
+    for i in range(s.shape[0]):
+        out[i] = _mu(kind, s[i], w[i], c)
+    return out
+
+
+@njit(cache=True)
 def _rhs(u_alpha, u_beta, y, dy, Iinv, K, C, km, kind, cl, r, N, V):
     """dy/dt of the 12 states plus the energy accumulator, written into ``dy``, for the stator
     voltage (u_alpha, u_beta) at the stage's time."""

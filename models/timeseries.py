@@ -99,7 +99,10 @@ def _derived(params, t, states, creep_torques, V):
         if creep_torques is not None:
             out[:, INDEX[col_T]] = creep_torques[side]
         else:
-            mu = np.fromiter((law.mu(si, wi) for si, wi in zip(slip, w_slip)), float, count=n)
+            from .reference import mu_vector  # the laws of models.adhesion, compiled
+            cl = np.zeros(6)
+            cl[:len(law.coefficients)] = law.coefficients
+            mu = mu_vector(law.kind, np.ascontiguousarray(slip), np.ascontiguousarray(w_slip, dtype=float), cl)
             out[:, INDEX[col_T]] = r * N * mu
     return TimeSeries(out)
 

@@ -1,0 +1,118 @@
+"""The sweep command: variants, resumability, failures, bad input, and Dask."""
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from models import ConfigError, DriveParameters, simulate
+from models import sweep as sw
+from models.cli import main
+
+BASE = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
+SHORT = DriveParameters().replace(simulation=dict(t_end=0.05))
+
+
+def rows(out):
+    with open(Path(out) / "sweep.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_param_forms():
+    assert sw.parse_param("k2=1e7,2e7") == ([("drivetrain", "k2")], [1e7, 2e7])
+    assert sw.parse_param("drivetrain.c2=50:200:4") == ([("drivetrain", "c2")], [50.0, 100.0, 150.0, 200.0])
+    assert sw.parse_param("k2+k3=1e7") == ([("drivetrain", "k2"), ("drivetrain", "k3")], [1e7])
+    assert sw.parse_param("adhesion=dry,wet") == ([("track", "adhesion")], ["dry", "wet"])
+
+
+@pytest.mark.parametrize("specs, words", [
+    (["k_2=1e7"], "did you mean 'k2'"),
+    (["drivetrain.kk2=1e7"], "did you mean drivetrain.k2"),
+    (["c2=50:200"], "start:stop:n"),
+    (["c2=50:200:x"], "start:stop:n"),
+    (["c2="], "no values"),
+    ([], "empty sweep"),
+    (["k2=-1e7"], "drivetrain.k2 = -10000000.0"),
+    (["k2=1e7", "drivetrain.k2=2e7"], "swept twice"),
+])
+def test_bad_sweeps_are_refused_before_any_run(specs, words):
+    with pytest.raises(ConfigError, match=words.replace("(", r"\(").replace(".", r"\.")):
+        sw.variants(SHORT, specs)
+
+
+def test_cli_bad_param_exits_2_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "s"
+    assert main(["sweep", str(BASE), "--param", "c2=1:2", "--out", str(out), "--quiet"]) == 2
+    assert "start:stop:n" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_sweep_rows_equal_single_runs_and_rerun_skips(tmp_path):
+    out = tmp_path / "s"
+    table, counts = sw.run_sweep(SHORT, ["k2+k3=1e7,2e7", "c2=50,150"], out, "reference", jobs=2, progress=False,
+                                 keep_timeseries=True)
+    assert counts == {"run": 4, "skipped": 0, "failed": 0, "variants": 4}
+    got = rows(out)
+    assert [r["drivetrain.k2"] for r in got] == ["10000000.0", "10000000.0", "20000000.0", "20000000.0"]
+    assert [r["drivetrain.c2"] for r in got] == ["50.0", "150.0", "50.0", "150.0"]
+    direct = simulate(SHORT.replace(drivetrain=dict(k2=2e7, k3=2e7, c2=150.0)), "reference", progress=False)
+    assert float(got[3]["E_el_kWs"]) == pytest.approx(direct.E_el / 1e3, rel=1e-12)
+    assert (out / "variants" / got[3]["key"] / "timeseries.csv").exists()
+    _, again = sw.run_sweep(SHORT, ["k2+k3=1e7,2e7", "c2=50,150"], out, "reference", jobs=2, progress=False)
+    assert again["run"] == 0 and again["skipped"] == 4
+
+
+def test_interrupted_sweep_keeps_finished_variants(tmp_path, monkeypatch):
+    out = tmp_path / "s"
+    real = sw.run_variant
+    calls = []
+
+    def interrupted(key, params, solver, keep):
+        calls.append(key)
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # Ctrl-C during the third variant
+        return real(key, params, solver, keep)
+
+    monkeypatch.setattr(sw, "run_variant", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        sw.run_sweep(SHORT, ["c2=10,20,30,40"], out, "reference", jobs=1, progress=False)
+    monkeypatch.setattr(sw, "run_variant", real)
+    done = [p for p in (out / "variants").iterdir() if (p / "summary.json").exists()]
+    assert len(done) == 2
+    _, counts = sw.run_sweep(SHORT, ["c2=10,20,30,40"], out, "reference", jobs=1, progress=False)
+    assert counts["skipped"] == 2 and counts["run"] == 2
+    assert all(r["status"] == "ok" for r in rows(out))
+
+
+def test_failed_variant_is_recorded_and_the_sweep_goes_on(tmp_path, capsys):
+    out = tmp_path / "s"
+    # h = 5 ms diverges for every stiffness; the other variant is stable
+    code = main(["sweep", str(BASE), "--set", "simulation.t_end=0.2", "--param", "h=1e-4,5e-3",
+                 "--set", "simulation.output_dt=5e-3", "--out", str(out), "--quiet", "--jobs", "1"])
+    assert code == 1
+    got = rows(out)
+    assert [r["status"] for r in got] == ["ok", "diverged"]
+    assert "diverged at t =" in got[1]["error"]
+    summary = json.loads((out / "variants" / got[1]["key"] / "summary.json").read_text())
+    assert summary["status"] == "diverged"
+
+
+def test_dask_local_cluster_gives_the_process_pool_results(tmp_path):
+    pytest.importorskip("dask.distributed")
+    specs = ["k2+k3=1e7,6.9e7", "c2+c3=50,200"]
+    sw.run_sweep(SHORT, specs, tmp_path / "pool", "reference", jobs=2, progress=False)
+    _, counts = sw.run_sweep(SHORT, specs, tmp_path / "dask", "reference", dask_local=2, progress=False)
+    assert counts["run"] == 4 and counts["failed"] == 0
+    a, b = rows(tmp_path / "pool"), rows(tmp_path / "dask")
+    for ra, rb in zip(a, b):
+        assert ra["key"] == rb["key"]
+        for col in ("E_el_kWs", "P_el_kW", "twist_amplitude_rad", "twist_frequency_Hz"):
+            assert ra[col] == rb[col]
+
+
+def test_dask_options_are_checked(tmp_path, capsys):
+    assert main(["sweep", str(BASE), "--param", "c2=50", "--scheduler", "tcp://127.0.0.1:1",
+                 "--dask-local", "2", "--out", str(tmp_path / "x")]) == 2
+    assert "exclude each other" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["sweep", str(BASE), "--param", "c2=50", "--dask-local", "0"])
