@@ -25,22 +25,29 @@ The drive reads like the diagram of Fig. 1:
     ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``. This is the form for
     explicit solvers (RK44).
 
-- the four motor currents (plus the running electric energy ∫p_el dt of Eq. 7) as one
-  ``NodeGenericODE1`` with an ``ObjectGenericODE1`` whose Python right-hand side reads the rotor speed;
-- the motor torque (Eq. 6) on the rotor and the creep torques r·μ(s)·N (Eqs. 2–4) on the wheels as
-  ``LoadCoordinate`` user functions;
-- sensors for every column of the time series.
+- the motor, Eqs. (5)–(7), in one of two forms (same equations, same results):
+
+  * ``motor="charges"`` (default): a ``NodeGenericODE2`` of electric charges whose velocities are the
+    four currents (and a fifth coordinate whose velocity is ∫p_el dt), and an ``ObjectGenericODE2`` on
+    the rotor and charge nodes with the inductance matrix as mass matrix; its force function reads only
+    its own nodes, so it is an Exudyn symbolic user function, evaluated in C++;
+  * ``motor="ode1"``: the currents (and ∫p_el dt) as a ``NodeGenericODE1`` with an ``ObjectGenericODE1``
+    whose Python right-hand side reads the rotor speed, and the torque (Eq. 6) as a ``LoadCoordinate``
+    Python user function on the rotor — the form to start from when the motor needs Python logic;
+
+- the creep torques r·μ(s)·N (Eqs. 2–4) as coordinate spring-dampers from the rail to each wheel whose
+  force function is the adhesion law (symbolic by default, or Python);
+- Exudyn sensors for the states; ``timeseries_from_sensors`` gives the project's time series.
 
 **Where the vehicle speed enters.** By default V is the constant of the parameters (an infinitely heavy
 vehicle). Pass ``vehicle_node=`` a ``Node1D`` whose velocity is the vehicle speed [m/s], and the creep
-reads V from it and the builder applies the traction force Σμ·N to that node (see
-``runs/example_vehicle_mass.py``).
+reads V from it and pushes that node with μ·N per wheel (see ``runs/example_vehicle_mass.py``).
 
-Speed notes: Exudyn's explicit RK44 evaluates, per stage, the ODE1 right-hand sides before the ODE2
-loads. The motor's ODE1 function therefore computes the torque from the stage's currents and leaves it
-for the rotor load, which saves one ``GetNodeOutput`` per stage; the rotor load checks the stage time
-and falls back to reading the currents if that order ever changes. The cross-check tests against the
-reference model (1e-6) would catch any inconsistency.
+Speed notes (``ode1`` form): Exudyn's explicit RK44 evaluates, per stage, the ODE1 right-hand sides
+before the ODE2 loads. The motor's ODE1 function therefore computes the torque from the stage's currents
+and leaves it for the rotor load, which saves one ``GetNodeOutput`` per stage; the rotor load checks the
+stage time and falls back to reading the currents if that order ever changes. The cross-check tests
+against the reference model (1e-6) would catch any inconsistency.
 """
 from __future__ import annotations
 
@@ -88,8 +95,9 @@ class DriveItems:
     node: i_s_alpha, i_s_beta, i_r_d, i_r_q, E_el). ``markers``: coordinate markers of the five inertias
     (gear is ``None`` in the reduced form) — attach further items to these. ``objects``: rotor, pinion,
     gear, wheel_l, wheel_r, clutch, axle_l, axle_r, gear_mesh (``None`` in the reduced form), motor.
-    ``loads``: motor_torque, creep_l, creep_r (and traction on a vehicle node). ``sensors``: one per
-    time-series column that Exudyn measures (see :data:`models.timeseries.COLUMNS`).
+    ``objects`` also holds creep_l, creep_r (the creep connectors). ``loads``: motor_torque (``ode1``
+    motor form only). ``sensors``: Exudyn sensors of the states, creep torques and, with a vehicle node,
+    its speed; :func:`timeseries_from_sensors` turns them into the time series.
     """
 
     gear: str
@@ -117,9 +125,9 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     ``gear``: ``"reduced"`` (explicit solvers) or ``"constraint"`` (implicit solvers), see module doc.
     ``vehicle_node``: optional ``Node1D`` whose velocity is the vehicle speed V [m/s]; the creep then
     uses it and the traction force acts on it. ``creep_function``: ``"symbolic"`` (an Exudyn symbolic
-    user function, evaluated in C++; only with a constant V) or ``"python"``. ``sensors``: add the
-    time-series sensors (stored in memory). ``progress``: optional callable ``progress(t)`` called at
-    each sensor write.
+    user function, evaluated in C++; only with a constant V) or ``"python"``. ``motor``: ``"charges"``
+    (symbolic, fast) or ``"ode1"`` (Python right-hand side), see the module doc. ``sensors``: add the
+    time-series sensors (stored in memory).
     """
     if gear not in GEAR_FORMS:
         raise ValueError(f"gear = {gear!r}: allowed: {', '.join(GEAR_FORMS)}")
@@ -566,8 +574,9 @@ def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symboli
                 and min(abs(ts["slip_l"][-1]), abs(ts["slip_r"][-1])) < 0.02:
             failure += (f" (the creep was near zero, {ts['slip_l'][-1]:.3g} / {ts['slip_r'][-1]:.3g}: the "
                         f"{law.name!r} law jumps from -{law.mu(1e-12, 0.0):.3g} to +{law.mu(1e-12, 0.0):.3g} at "
-                        f"zero creep, which Newton cannot pass; use exudyn-rk4 or reference, a Polach law, "
-                        f"or initial.currents = \"steady-state\" to avoid the direct-on-line transient)")
+                        f"zero creep, which Newton cannot pass; use exudyn-rk4 or reference, or a Polach law"
+                        + (", or initial.currents = \"steady-state\" to avoid the direct-on-line transient)"
+                           if params.initial.currents == "zero" and params.initial.state == "synchronous" else ")"))
         result.message = (f"{solver} run diverged: {failure}; {len(ts)} rows up to t = {last:.6g} s are kept")
         raise SimulationDiverged(result.message, result)
     return result
