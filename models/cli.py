@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import math
 import os
@@ -139,9 +140,11 @@ def cmd_stability(args) -> int:
     from . import stability as st
 
     params = load_config(args.config, list(args.set or []))
-    axes = [st.parse_map(spec) for spec in (args.map or [])]
+    axes = [st.parse_map(spec, params) for spec in (args.map or [])]
     if len(axes) > 2:
         raise ConfigError(f"--map given {len(axes)} times: at most two parameters")
+    if len(axes) == 2 and set(axes[0][0]) & set(axes[1][0]):
+        raise ConfigError("--map: the two axes vary the same parameter")
     out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-stability")
     _check_writable(out_dir)
     try:
@@ -166,7 +169,7 @@ def cmd_stability(args) -> int:
     with open(out_dir / "eigenvalues.csv", "w", encoding="utf-8") as fh:
         fh.write("mode,frequency_Hz,growth_rate_1_per_s,damping_ratio\n")
         for m in mode_list:
-            fh.write(f"{m.name},{m.frequency_Hz!r},{m.growth_rate!r},{m.damping_ratio!r}\n")
+            fh.write(f"{m.name},{float(m.frequency_Hz)!r},{float(m.growth_rate)!r},{float(m.damping_ratio)!r}\n")
     print(f"operating point: motor {op.omega_motor:.6g} rad/s (slip {100 * op.motor_slip:.3f} %), creep "
           f"{op.creep_l:.5g} / {op.creep_r:.5g}, T_motor {op.T_motor:.5g} Nm, P_el {op.P_el / 1e3:.4g} kW")
     print(f"{'mode':24s} {'f [Hz]':>10s} {'growth [1/s]':>13s} {'damping ratio':>14s}")
@@ -179,9 +182,9 @@ def cmd_stability(args) -> int:
     written = ["operating_point.json", "eigenvalues.csv"]
     if axes:
         t0 = time.perf_counter()
-        grid = st.stability_map(params, axes)
+        grid, reasons = st.stability_map(params, axes, with_reasons=True)
         wall = time.perf_counter() - t0
-        _write_map(out_dir, axes, grid)
+        _write_map(out_dir, axes, grid, reasons)
         written += ["stability_map.csv", "stability_map.png"]
         print(f"stability map: {grid.size} points in {wall:.2f} s; {int(np.sum(np.isnan(grid)))} without an operating point")
     print(f"written: {', '.join(str(out_dir / w) for w in written)}")
@@ -197,21 +200,22 @@ def _axis_label(keys):
     return f"{name} [{unit}]" if unit else name
 
 
-def _write_map(out_dir, axes, grid):
+def _write_map(out_dir, axes, grid, reasons):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     names = ["+".join(f"{s}.{k}" for s, k in keys) for keys, _ in axes]
     with open(out_dir / "stability_map.csv", "w", encoding="utf-8") as fh:
+        w = csv.writer(fh)
         if len(axes) == 1:
-            fh.write(f"{names[0]},max_growth_rate_1_per_s\n")
-            for v, g in zip(axes[0][1], grid):
-                fh.write(f"{v!r},{g!r}\n")
+            w.writerow([names[0], "max_growth_rate_1_per_s", "no_operating_point_reason"])
+            for v, g, why in zip(axes[0][1], grid, reasons):
+                w.writerow([repr(float(v)), repr(float(g)), why])
         else:
-            fh.write(f"{names[0]},{names[1]},max_growth_rate_1_per_s\n")
+            w.writerow([names[0], names[1], "max_growth_rate_1_per_s", "no_operating_point_reason"])
             for i, b in enumerate(axes[1][1]):
                 for j, a in enumerate(axes[0][1]):
-                    fh.write(f"{a!r},{b!r},{grid[i, j]!r}\n")
+                    w.writerow([repr(float(a)), repr(float(b)), repr(float(grid[i, j])), reasons[i, j]])
     fig, ax = plt.subplots(figsize=(6.3, 4.2), constrained_layout=True)
     if len(axes) == 1:
         ax.plot(axes[0][1], grid, "k-")
@@ -345,6 +349,10 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"wheelset-drive: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("\nwheelset-drive: interrupted; everything finished so far is saved (a sweep resumes when "
+              "rerun with the same arguments)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

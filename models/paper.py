@@ -322,6 +322,21 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
         lines.append(f"| {r['row']} | {r['value']:g} {unit} | {r['paper_kWs']:.2f} | {_fmt(r['model_E_el_kWs'], '.2f')} | "
                      f"{_fmt(r['model_P_el_kW'], '.1f')} | {_fmt(100 * r['relative_difference'], '+.1f')} % |")
     lines += ["", f"RMS of the relative differences: {100 * table3_residual(table):.1f} %.", ""]
+    try:
+        from .stability import operating_point
+        op = operating_point(params.replace(drivetrain=dict(k2=BASE_K, k3=BASE_K, c2=BASE_C, c3=BASE_C)), scan=False)
+        base_row = next((r for r in rows if r["name"] == row_names("damping")[0]), None)
+        note = (f"At its operating point the base case takes P_el = {op.P_el / 1e3:.1f} kW, i.e. "
+                f"{op.P_el / 1e3 * sim.t_end:.1f} kWs over t_k = {sim.t_end:g} s.")
+        if base_row is not None:
+            note += f" The run's {base_row['E_el_kWs']:.1f} kWs include the start"
+            if ini.currents == "zero" and ini.state == "synchronous":
+                note += (": with zero initial currents the motor is switched on to the line at t = 0, and the "
+                         "direct-on-line transient (resistive losses, magnetising) dominates the difference")
+            note += "."
+        lines += [note, ""]
+    except Exception as exc:  # the note is optional; the table stands
+        lines += [f"(No operating point for the comparison: {exc})", ""]
     lines += ["## Variants", "",
               "| variant | twist amplitude [rad] | dominant frequency [Hz] | axle mode [Hz] | growth factor | "
               "‖i_s‖ oscillation [A] at [Hz] | min creep | E_el [kWs] |",
@@ -334,6 +349,13 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
     lines += ["", "Twist amplitude: half the peak-to-peak twist over the last 20 % of the run. Growth factor: that "
               "amplitude over the initial twist. Dominant frequency: largest peak of the twist spectrum over the "
               "second half of the run.", ""]
+    quiet = [r["name"] for r in rows if r["growth_factor"] < 3]
+    if quiet:
+        lines += [f"Variants whose twist did not grow within t_k: {', '.join(quiet)}. The eigenvalues below say "
+                  "whether the axle mode is unstable at the operating point; where it is, the run had not settled "
+                  "there (after a direct-on-line start the drive can swing through a large, slow creep oscillation, "
+                  "and the symmetric drivetrain mode competes). Started at the operating point "
+                  "(`--set initial.state=\"operating-point\"`), such a variant grows as its eigenvalue says.", ""]
     lines += ["## Figures", "",
               "![Fig. 3](fig3_adhesion.png)", "", "![Fig. 4](fig4_damping.png)", "", "![Fig. 5](fig5_stiffness.png)", "",
               "Data: `table3.csv`, `variants.csv`, `fig4_damping.csv`, `fig5_stiffness.csv`, and each variant's "

@@ -440,6 +440,14 @@ def _validate(p: DriveParameters):
     if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
         raise ConfigError(f"simulation.output_dt = {s.output_dt!r}: must be a whole multiple of "
                           f"simulation.h = {s.h!r}")
+    if s.output_dt > s.t_end * (1 + 1e-12):
+        raise ConfigError(f"simulation.output_dt = {s.output_dt!r} > simulation.t_end = {s.t_end!r}: the "
+                          f"output step must not exceed the duration")
+    runs = s.t_end / s.output_dt
+    if abs(runs - round(runs)) > 1e-6 * max(1.0, runs):
+        raise ConfigError(f"simulation.t_end = {s.t_end!r}: must be a whole multiple of simulation.output_dt = "
+                          f"{s.output_dt!r} (and so of h), so that every solver ends exactly at t_end; e.g. "
+                          f"t_end = {round(runs) * s.output_dt:.6g}")
     if s.solver not in SOLVERS:
         raise ConfigError(f"simulation.solver = {s.solver!r}: unknown solver; allowed: {', '.join(SOLVERS)}")
     if p.initial.state not in INITIAL_STATES:

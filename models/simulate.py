@@ -130,6 +130,7 @@ def _simulate_reference(params, progress):
     args = reference.kernel_args(params)
     chunk = max(stride, (int(0.25 / sim.h) // stride) * stride)  # progress every 0.25 s simulated
     bar = Progress("reference", n_steps, enabled=progress)
+    reference.rk4_run(y.copy(), 0.0, sim.h, 0, 0, stride, out, 0, *args)  # load the compiled kernel first
     t0 = time.perf_counter()
     done, rows, status = 0, 1, 0
     while done < n_steps:

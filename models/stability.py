@@ -264,11 +264,13 @@ def operating_point(params, scan=True) -> OperatingPoint:
         omega = _bisect_root(g, w_sync, edge, g_sync, tol)
         if abs(g(omega)) > 1e-6 * abs(T_break):
             s_jump = (model.r * model.chi * omega - model.V) / model.V
+            why = (f"the creep torque reflected to the motor, {-g_sync / 1e3:.4g} kNm at synchronous speed, exceeds "
+                   f"the motor's breakdown torque {T_break / 1e3:.4g} kNm (slip {100 * s_break:.1f} %)"
+                   if abs(g_sync) > abs(T_break) else
+                   "the adhesion law jumps there, so the motor torque meets no creep torque on the smooth branches")
             raise NoOperatingPoint(
                 f"no operating point on the motor's stable branch: the torque balance changes sign only across the "
-                f"jump of the adhesion law at creep {s_jump:.3g} (the wheels would stick there), because the creep "
-                f"torque reflected to the motor, {-g_sync / 1e3:.4g} kNm at synchronous speed, exceeds the motor's "
-                f"breakdown torque {T_break / 1e3:.4g} kNm (slip {100 * s_break:.1f} %)")
+                f"jump of the adhesion law at creep {s_jump:.3g} (the wheels would stick there): {why}")
     others = []
     if scan:
         grid = w_sync * (1.0 - np.linspace(-0.05, 0.999, 3000))
@@ -373,7 +375,7 @@ def modes(params, op: OperatingPoint | None = None):
         overlap[lam0.imag < -1e-9 * np.maximum(1.0, np.abs(lam0))] = 0.0
         j0 = int(np.argmax(overlap))
         mag = abs(lam[j])
-        out.append(Mode(name=name, eigenvalue=complex(lam[j]), frequency_Hz=abs(lam[j].imag) / (2 * math.pi),
+        out.append(Mode(name=name, eigenvalue=complex(lam[j]), frequency_Hz=float(abs(lam[j].imag) / (2 * math.pi)),
                         growth_rate=float(lam[j].real), damping_ratio=float(-lam[j].real / mag) if mag > 0 else math.nan,
                         shares=shares, creep_growth_rate=float(lam[j].real - lam0[j0].real)))
     out.sort(key=lambda m: (m.frequency_Hz, m.growth_rate))
@@ -396,14 +398,16 @@ def axle_mode(mode_list):
     raise LookupError("no axle-antisymmetric mode found")
 
 
-def max_growth_rate(params):
-    """Largest real part over all modes [1/s]; NaN with the reason if there is no operating point."""
+def max_growth_rate(params, with_reason=False):
+    """Largest real part over all modes [1/s]; NaN if there is no operating point (``with_reason``:
+    returns ``(value, reason)``)."""
     try:
         op = operating_point(params, scan=False)
-    except NoOperatingPoint:
-        return math.nan
+    except NoOperatingPoint as exc:
+        return (math.nan, str(exc)) if with_reason else math.nan
     model = _Model(params)
-    return float(np.max(np.linalg.eigvals(model.jacobian(op.x)).real))
+    value = float(np.max(np.linalg.eigvals(model.jacobian(op.x)).real))
+    return (value, "") if with_reason else value
 
 
 # ----------------------------------------------------------------------------------------------
@@ -453,48 +457,60 @@ def critical_creep(params, s_lo=1e-3, s_hi=1.0, n=200):
     return out
 
 
-def parse_map(spec: str):
-    """``PARAM=start:stop:n`` with PARAM ``section.key`` or several joined by ``+`` (set to the same
-    value, e.g. ``drivetrain.c2+drivetrain.c3=0:300:61``) → (keys, values)."""
-    from .parameters import SECTIONS, _fields
+def parse_map(spec: str, params=None):
+    """``PARAM=start:stop:n`` with PARAM a key or ``section.key``, or several joined by ``+`` (set to the
+    same value, e.g. ``c2+c3=0:300:61``) → (keys, values). With ``params``, every value is applied once
+    here, so that a value the parameters refuse is an error before any work."""
+    from .sweep import _resolve_name
     if "=" not in spec:
         raise ConfigError(f"--map {spec!r}: expected PARAM=start:stop:n, e.g. drivetrain.c2+drivetrain.c3=0:300:61")
     lhs, rhs = spec.split("=", 1)
-    keys = []
-    for name in lhs.split("+"):
-        name = name.strip()
-        if "." not in name:
-            raise ConfigError(f"--map {spec!r}: parameter {name!r} must be section.key, e.g. drivetrain.c2")
-        section, key = name.split(".", 1)
-        if section not in SECTIONS or key not in _fields(SECTIONS[section]):
-            raise ConfigError(f"--map {spec!r}: unknown parameter {name!r}")
-        keys.append((section, key))
+    try:
+        keys = [_resolve_name(name) for name in lhs.split("+")]
+    except ConfigError as exc:
+        raise ConfigError(f"--map {spec!r}: {str(exc).replace('--param ', '')}") from None
+    for section, key in keys:
+        if section == "simulation" or (section, key) in (("track", "adhesion"), ("initial", "currents"),
+                                                          ("initial", "state"), ("motor", "pole_pairs")):
+            raise ConfigError(f"--map {spec!r}: {section}.{key} cannot be mapped (the map takes continuous "
+                              f"physical parameters; simulation settings do not enter the eigenvalues)")
     parts = rhs.split(":")
     try:
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
         if len(parts) != 3:
             raise ValueError
-    except (ValueError, IndexError):
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
         raise ConfigError(f"--map {spec!r}: range must be start:stop:n with n an integer >= 2") from None
     if n < 2 or not (math.isfinite(start) and math.isfinite(stop)) or start == stop:
         raise ConfigError(f"--map {spec!r}: range must be start:stop:n with start != stop and n >= 2")
-    return keys, np.linspace(start, stop, n)
+    values = np.linspace(start, stop, n)
+    if params is not None:
+        for v in values:
+            _apply(params, keys, v)
+    return keys, values
 
 
-def stability_map(params, axes):
-    """Largest growth rate over a 1-D or 2-D grid. ``axes`` is a list of (keys, values)."""
-    def apply(p, keys, value):
-        over = {}
-        for section, key in keys:
-            over.setdefault(section, {})[key] = float(value)
-        return p.replace(**over)
+def _apply(p, keys, value):
+    over = {}
+    for section, key in keys:
+        over.setdefault(section, {})[key] = float(value)
+    return p.replace(**over)
+
+
+def stability_map(params, axes, with_reasons=False):
+    """Largest growth rate over a 1-D or 2-D grid. ``axes`` is a list of (keys, values). With
+    ``with_reasons`` also returns the reasons of the points without an operating point (same shape)."""
     if len(axes) == 1:
         keys, values = axes[0]
-        return np.array([max_growth_rate(apply(params, keys, v)) for v in values])
-    (k1, v1), (k2, v2) = axes
-    out = np.empty((v2.size, v1.size))
-    for i, b in enumerate(v2):
-        pb = apply(params, k2, b)
-        for j, a in enumerate(v1):
-            out[i, j] = max_growth_rate(apply(pb, k1, a))
-    return out
+        pairs = [max_growth_rate(_apply(params, keys, v), True) for v in values]
+        grid = np.array([g for g, _ in pairs])
+        reasons = np.array([r for _, r in pairs], dtype=object)
+    else:
+        (k1, v1), (k2, v2) = axes
+        grid = np.empty((v2.size, v1.size))
+        reasons = np.empty((v2.size, v1.size), dtype=object)
+        for i, b in enumerate(v2):
+            pb = _apply(params, k2, b)
+            for j, a in enumerate(v1):
+                grid[i, j], reasons[i, j] = max_growth_rate(_apply(pb, k1, a), True)
+    return (grid, reasons) if with_reasons else grid

@@ -170,7 +170,8 @@ class Sweep:
                     pass
 
     def done(self, key):
-        return self.summaries.get(key, {}).get("status") == "ok"
+        """Finished: ok, or diverged (a rerun would diverge the same way). Failed variants run again."""
+        return self.summaries.get(key, {}).get("status") in ("ok", "diverged")
 
     def save(self, params, outcome):
         from .timeseries import TimeSeries
@@ -249,14 +250,41 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
         for key, p in todo:
             finish(run_variant(key, p, solver, keep_timeseries))
     else:
-        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-        ctx = multiprocessing.get_context(method)
-        with ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
-            futures = [pool.submit(run_variant, key, p, solver, keep_timeseries) for key, p in todo]
-            for fut in as_completed(futures):
-                finish(fut.result())
+        _run_pool(todo, solver, keep_timeseries, jobs, finish)
     sweep.write_table()
     return table, {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
+
+
+def _worker(key, params, solver, keep_timeseries):
+    """Runs in the worker process: looks ``run_variant`` up there (picklable by name)."""
+    return run_variant(key, params, solver, keep_timeseries)
+
+
+def _run_pool(todo, solver, keep_timeseries, jobs, finish):
+    """Process pool. If a worker process dies (killed, out of memory), every pending future fails with
+    the pool, so the variants not yet finished run again, each in a fresh process of its own: the one
+    that kills its process is recorded as failed, the others complete."""
+    from concurrent.futures.process import BrokenProcessPool
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    ctx = multiprocessing.get_context(method)
+    leftover = []
+    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
+        futures = {pool.submit(_worker, key, p, solver, keep_timeseries): (key, p) for key, p in todo}
+        for fut in as_completed(futures):
+            try:
+                outcome = fut.result()
+            except BrokenProcessPool:
+                leftover.append(futures[fut])
+                continue
+            finish(outcome)
+    for key, p in leftover:  # isolated: one process per variant
+        with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+            try:
+                outcome = pool.submit(_worker, key, p, solver, keep_timeseries).result()
+            except BrokenProcessPool:
+                outcome = {"key": key, "status": "failed", "summary": {}, "timeseries": None,
+                           "error": "the worker process died while running this variant"}
+        finish(outcome)
 
 
 def _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish):

@@ -43,7 +43,7 @@ def test_linearized_exudyn_mechanics_equal_hand_built_matrices(gear, params):
 @pytest.mark.parametrize("gear", ["reduced", "constraint"])
 def test_exudyn_undamped_eigenfrequencies_equal_hand_built(gear):
     params = PARAM_SETS[1]
-    SC, mbs, items = _build(params, gear)
+    SC, mbs, items = _build(params, gear, motor="ode1")  # only the mechanical ODE2 coordinates
     from models.exudyn_drive import settings_for
     freqs, _ = mbs.ComputeODE2Eigenvalues(settings_for(items), convert2Frequencies=True)
     I_ref, K_ref, _ = matrices(params)

@@ -95,16 +95,22 @@ def test_axle_mode_equals_closed_form(s0, c2):
     assert axle.creep_growth_rate == pytest.approx(-c_creep / (2 * d.I_kl), rel=1e-5)
 
 
+def _creep_damping_fd(params, op):
+    """r²·N/V·dμ/ds at the operating creep, by a central difference of the law itself."""
+    law, V, h = params.adhesion_law(), params.V, 1e-7
+    s = op.creep_l
+    dmu = (law.mu(s + h, (s + h) * V) - law.mu(s - h, (s - h) * V)) / (2 * h)
+    return params.wheelset.r ** 2 * params.normal_force * dmu / V
+
+
 def test_critical_damping_and_creep_match_closed_form(base):
     op = st.operating_point(base)
-    c_creep = st._Model(base).creep_damping(op.x[5])
-    assert st.critical_damping(base) == pytest.approx(-c_creep, rel=1e-4)
+    assert st.critical_damping(base) == pytest.approx(-_creep_damping_fd(base, op), rel=1e-4)
     lo, hi = st.critical_creep(base)
     # at both critical creeps the axle mode's net damping c2 + c_creep vanishes
     for s in (lo, hi):
         p = base.replace(track=dict(s0=s))
-        op_s = st.operating_point(p)
-        assert st._Model(p).creep_damping(op_s.x[5]) == pytest.approx(-base.drivetrain.c2, rel=1e-3)
+        assert _creep_damping_fd(p, st.operating_point(p)) == pytest.approx(-base.drivetrain.c2, rel=1e-3)
     assert 0.015 < lo < 0.03 and 0.3 < hi < 0.45
 
 
@@ -159,19 +165,39 @@ def test_stability_command_writes_eigenvalues_and_map(tmp_path, capsys):
     assert code == 0
     header = (out / "eigenvalues.csv").read_text().splitlines()[0]
     assert header == "mode,frequency_Hz,growth_rate_1_per_s,damping_ratio"
-    names = [line.split(",")[0] for line in (out / "eigenvalues.csv").read_text().splitlines()[1:]]
+    lines = [line.split(",") for line in (out / "eigenvalues.csv").read_text().splitlines()[1:]]
+    names = [line[0] for line in lines]
     assert "axle-antisymmetric" in names and "clutch" in names and "drivetrain-symmetric" in names
+    axle = lines[names.index("axle-antisymmetric")]
+    assert float(axle[1]) == pytest.approx(149.69, abs=0.01) and float(axle[2]) > 0
     doc = json.loads((out / "operating_point.json").read_text())
     assert doc["exists"] and doc["axle_mode"]["growth_rate_1_per_s"] > 0
-    rows = (out / "stability_map.csv").read_text().splitlines()
-    assert len(rows) == 1 + 24 and (out / "stability_map.png").exists()
+    import csv
+    with open(out / "stability_map.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 24 and (out / "stability_map.png").exists()
+    # c2 = c3 = 1000 is beyond the critical damping (714 at s0 = 0.2): only the drivetrain-symmetric
+    # mode may still grow there, and more slowly than the axle mode at c2 = 0
+    at = {}
+    for r in rows:
+        if abs(float(r["track.s0"]) - 0.2833333) < 1e-6:
+            at[float(r["drivetrain.c2+drivetrain.c3"])] = float(r["max_growth_rate_1_per_s"])
+    assert at[0.0] > 0 and at[0.0] > at[1000.0]
 
 
-@pytest.mark.parametrize("spec, words", [("c2=0:1:3", "section.key"), ("drivetrain.c9=0:1:3", "unknown parameter"),
-                                         ("drivetrain.c2=0:1", "start:stop:n"), ("drivetrain.c2=1:1:3", "start != stop"),
-                                         ("drivetrain.c2", "PARAM=start:stop:n")])
-def test_bad_map_is_refused_before_work(spec, words, capsys):
+@pytest.mark.parametrize("specs, words", [
+    (["k_2=0:1:3"], "did you mean 'k2'"), (["drivetrain.c9=0:1:3"], "unknown parameter"),
+    (["drivetrain.c2=0:1"], "start:stop:n"), (["drivetrain.c2=1:1:3"], "start != stop"),
+    (["drivetrain.c2"], "PARAM=start:stop:n"), (["k2=-1:1:3"], "drivetrain.k2 = -1.0"),
+    (["simulation.h=1e-4:2e-4:3"], "cannot be mapped"), (["pole_pairs=1:4:4"], "cannot be mapped"),
+    (["c2=0:100:3", "c2+c3=0:100:3"], "same parameter")])
+def test_bad_map_is_refused_before_work(specs, words, capsys, tmp_path):
     from pathlib import Path
     base = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
-    assert main(["stability", str(base), "--map", spec]) == 2
+    out = tmp_path / "o"
+    argv = ["stability", str(base), "--out", str(out)]
+    for spec in specs:
+        argv += ["--map", spec]
+    assert main(argv) == 2
     assert words in capsys.readouterr().err
+    assert not out.exists()

@@ -116,3 +116,25 @@ def test_dask_options_are_checked(tmp_path, capsys):
     assert "exclude each other" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["sweep", str(BASE), "--param", "c2=50", "--dask-local", "0"])
+
+
+def test_a_dying_worker_is_recorded_and_the_others_finish(tmp_path, monkeypatch):
+    """A worker process killed while it runs one variant: that variant is recorded as failed, the
+    sweep rebuilds the pool and finishes the rest (fork start method: the patch reaches the workers)."""
+    import multiprocessing
+    if "fork" not in multiprocessing.get_all_start_methods():
+        pytest.skip("needs the fork start method")
+    real = sw.run_variant
+
+    def dying(key, params, solver, keep):
+        if params.drivetrain.c2 == 30.0:
+            import os
+            os._exit(3)
+        return real(key, params, solver, keep)
+
+    monkeypatch.setattr(sw, "run_variant", dying)
+    _, counts = sw.run_sweep(SHORT, ["c2=10,20,30,40"], tmp_path / "s", "reference", jobs=2, progress=False)
+    got = {r["drivetrain.c2"]: r for r in rows(tmp_path / "s")}
+    assert got["30.0"]["status"] == "failed" and "worker process died" in got["30.0"]["error"]
+    assert all(got[c]["status"] == "ok" for c in ("10.0", "20.0", "40.0"))
+    assert counts["failed"] == 1
