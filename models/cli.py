@@ -71,16 +71,6 @@ def _prepare_out(out_dir: Path, force: bool) -> None:
         raise ConfigError(f"--out {str(out_dir)!r} exists and is not empty; use --force to overwrite it")
 
 
-def _jobs(value):
-    try:
-        n = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--jobs {value!r}: must be an integer >= 1") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"--jobs {value!r}: must be an integer >= 1")
-    return n
-
-
 def cmd_paper(args) -> int:
     from .paper import run_paper
 
@@ -296,7 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", help="TOML parameter file (default: the paper-literal defaults, runs/base.toml)")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
     p.add_argument("--out", default="out/paper", metavar="DIR", help="output folder (default: out/paper)")
-    p.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1,
+    p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1,
                    help="parallel processes (default: the number of cores)")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: exudyn-rk4)")
     p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
@@ -309,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
     p.add_argument("--out", default="out/calibrate", metavar="DIR", help="output folder (default: out/calibrate)")
     p.add_argument("--write", metavar="FILE", help="also write the calibrated config here, e.g. runs/calibrated.toml")
-    p.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1, help="parallel processes (default: cores)")
+    p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1, help="parallel processes (default: cores)")
     p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_calibrate)
@@ -330,7 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "joined by + vary together (k2+k3=1e7,2e7); repeat for a Cartesian product")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: simulation.solver of the config)")
-    p.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 1, help="parallel processes (default: cores)")
+    p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1, help="parallel processes (default: cores)")
     p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-sweep); rerun to resume")
     p.add_argument("--timeseries", action="store_true", help="also write each variant's timeseries.csv")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)")

@@ -474,16 +474,8 @@ def parse_map(spec: str, params=None):
                                                           ("initial", "state"), ("motor", "pole_pairs")):
             raise ConfigError(f"--map {spec!r}: {section}.{key} cannot be mapped (the map takes continuous "
                               f"physical parameters; simulation settings do not enter the eigenvalues)")
-    parts = rhs.split(":")
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise ConfigError(f"--map {spec!r}: range must be start:stop:n with n an integer >= 2") from None
-    if n < 2 or not (math.isfinite(start) and math.isfinite(stop)) or start == stop:
-        raise ConfigError(f"--map {spec!r}: range must be start:stop:n with start != stop and n >= 2")
-    values = np.linspace(start, stop, n)
+    from .sweep import parse_range
+    values = np.array(parse_range(rhs, f"--map {spec!r}", min_n=2))
     if params is not None:
         for v in values:
             _apply(params, keys, v)

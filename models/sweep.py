@@ -53,6 +53,21 @@ def _resolve_name(name):
     raise ConfigError(f"--param {name!r}: no such parameter" + (f"; did you mean {near[0]!r}?" if near else ""))
 
 
+def parse_range(text, what, min_n=1):
+    """``start:stop:n`` → n evenly spaced floats; ``what`` names the option in the message."""
+    parts = text.split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise ConfigError(f"{what}: a range is start:stop:n with n an integer >= {min_n}, e.g. c2=50:200:4") from None
+    if n < min_n or not (math.isfinite(start) and math.isfinite(stop)) or (min_n > 1 and start == stop):
+        raise ConfigError(f"{what}: a range start:stop:n needs finite start and stop"
+                          + (", start != stop" if min_n > 1 else "") + f" and n >= {min_n}")
+    return [float(v) for v in np.linspace(start, stop, n)] if n > 1 else [start]
+
+
 def parse_param(spec: str):
     """``NAME=v1,v2,...`` or ``NAME=start:stop:n``; NAME may join keys with ``+`` (``k2+k3=1e7,2e7``
     sets both to each value). Returns (list of (section, key), list of values)."""
@@ -64,16 +79,7 @@ def parse_param(spec: str):
     if not rhs:
         raise ConfigError(f"--param {spec!r}: no values")
     if ":" in rhs:
-        parts = rhs.split(":")
-        try:
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-        except ValueError:
-            raise ConfigError(f"--param {spec!r}: a range is start:stop:n with n an integer, e.g. c2=50:200:4") from None
-        if n < 1 or not (math.isfinite(start) and math.isfinite(stop)):
-            raise ConfigError(f"--param {spec!r}: a range needs finite start and stop and n >= 1")
-        values = [float(v) for v in np.linspace(start, stop, n)] if n > 1 else [start]
+        values = parse_range(rhs, f"--param {spec!r}")
     else:
         values = []
         for item in rhs.split(","):
