@@ -182,7 +182,6 @@ def cmd_stability(args) -> int:
 
 
 def _axis_label(keys):
-    from .parameters import SECTIONS  # noqa: F401  (names only)
     units = {"c1": "Nms/rad", "c2": "Nms/rad", "c3": "Nms/rad", "k1": "Nm/rad", "k2": "Nm/rad", "k3": "Nm/rad",
              "s0": "–", "V": "m/s", "r": "m", "Q": "N", "chi": "–", "I_kl": "kg m²", "I_kr": "kg m²", "U": "V"}
     name = " = ".join(f"{s}.{k}" for s, k in keys)

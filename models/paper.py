@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .adhesion import EQ4_DRY, EQ4_WET, POLACH_SETS, PolachLaw
-from .timeseries import UNITS, dominant_frequency, twist_amplitude
+from .timeseries import dominant_frequency, twist_amplitude
 
 #: Table 3 of the paper: energy consumed [kWs] per variant (the base case is in both rows).
 PAPER_STIFFNESS = (1e7, 2e7, 3.5e7, 6.9e7)
@@ -439,4 +439,4 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     return rows, table, failures, claim_list
 
 
-__all__ = ["paper_variants", "run_paper", "table3", "table3_residual", "claims", "analyse", "UNITS"]
+__all__ = ["paper_variants", "run_paper", "table3", "table3_residual", "claims", "analyse"]

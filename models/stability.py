@@ -218,7 +218,12 @@ def _breakdown(motor):
     return s, motor.steady_state_torque(motor.omega_sync * (1 - s))
 
 
-def _bisect_root(f, a, b, fa, tol):
+def _bisect(f, a, b, tol, fa=None):
+    """A root of ``f`` between ``a`` and ``b`` by bisection; NaN if ``f`` has no sign change there."""
+    fa = f(a) if fa is None else fa
+    fb = f(b)
+    if not (np.isfinite(fa) and np.isfinite(fb)) or (fa < 0) == (fb < 0) and fa != 0 and fb != 0:
+        return math.nan
     for _ in range(200):
         m = 0.5 * (a + b)
         fm = f(m)
@@ -261,7 +266,7 @@ def operating_point(params, scan=True) -> OperatingPoint:
                 f"{demand / 1e3:.4g} kNm at synchronous speed and {(abs(T_break) - abs(g_edge)) / 1e3:.4g} kNm at the "
                 f"breakdown slip {100 * s_break:.1f} %, where the motor gives at most {T_break / 1e3:.4g} kNm: "
                 f"the demanded torque exceeds the breakdown torque")
-        omega = _bisect_root(g, w_sync, edge, g_sync, tol)
+        omega = _bisect(g, w_sync, edge, tol, fa=g_sync)
         if abs(g(omega)) > 1e-6 * abs(T_break):
             s_jump = (model.r * model.chi * omega - model.V) / model.V
             why = (f"the creep torque reflected to the motor, {-g_sync / 1e3:.4g} kNm at synchronous speed, exceeds "
@@ -277,7 +282,7 @@ def operating_point(params, scan=True) -> OperatingPoint:
         f = np.array([g(w) for w in grid])
         for i in range(grid.size - 1):
             if f[i] * f[i + 1] < 0.0:
-                root = _bisect_root(g, grid[i], grid[i + 1], f[i], tol)
+                root = _bisect(g, grid[i], grid[i + 1], tol, fa=f[i])
                 if abs(root - omega) > 1e-9 * w_sync and abs(g(root)) < 1e-6 * abs(T_break):
                     others.append(float(root))
     x = _equilibrium_from_speed(model, omega)
@@ -413,22 +418,6 @@ def max_growth_rate(params, with_reason=False):
 # ----------------------------------------------------------------------------------------------
 # Critical values
 # ----------------------------------------------------------------------------------------------
-def _bisect(f, a, b, tol):
-    fa, fb = f(a), f(b)
-    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
-        return math.nan
-    for _ in range(80):
-        m = 0.5 * (a + b)
-        fm = f(m)
-        if abs(b - a) < tol:
-            break
-        if fa * fm <= 0:
-            b, fb = m, fm
-        else:
-            a, fa = m, fm
-    return 0.5 * (a + b)
-
-
 def axle_growth(params):
     return axle_mode(modes(params)).growth_rate
 

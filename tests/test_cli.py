@@ -2,6 +2,8 @@
 import json
 from pathlib import Path
 
+import numpy as np
+
 import pytest
 
 from models import COLUMNS, TimeSeries, load_config
@@ -64,3 +66,18 @@ def test_diverged_run_keeps_partial_results(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "diverged"
     assert len(TimeSeries.read_csv(out / "timeseries.csv")) > 1
+
+
+@pytest.mark.parametrize("solver", ["exudyn-rk4", "exudyn-implicit"])
+def test_simulate_with_exudyn_solvers_gives_the_reference_columns(tmp_path, solver):
+    """Same files and the same time series as the reference, within the solver's own error."""
+    runs = {}
+    for s in ("reference", solver):
+        out = tmp_path / s
+        assert main(["simulate", str(BASE), "--set", "simulation.t_end=0.05", "--set", 'initial.currents="steady-state"',
+                     "--set", 'track.adhesion="polach-dry"', "--solver", s, "--out", str(out), "--quiet"]) == 0
+        runs[s] = TimeSeries.read_csv(out / "timeseries.csv")
+        assert json.loads((out / "summary.json").read_text())["solver"] == s
+    a, b = runs["reference"], runs[solver]
+    tol = 1e-9 if solver == "exudyn-rk4" else 1e-2
+    assert np.max(np.abs(a["omega_motor"] - b["omega_motor"])) < tol * 100
