@@ -281,26 +281,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_simulate)
 
+    def study_options(p, config_help, default_out):
+        p.add_argument("--config", help=config_help)
+        p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
+        p.add_argument("--out", default=default_out, metavar="DIR", help=f"output folder (default: {default_out})")
+        p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1,
+                       help="parallel processes (default: the number of cores)")
+        p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
+        p.add_argument("--quiet", action="store_true", help="no progress line")
+
     p = sub.add_parser("paper", help="reproduce the paper's study: Figs. 3-5, Table 3 and report.md")
-    p.add_argument("--config", help="TOML parameter file (default: the paper-literal defaults, runs/base.toml)")
-    p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
-    p.add_argument("--out", default="out/paper", metavar="DIR", help="output folder (default: out/paper)")
-    p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1,
-                   help="parallel processes (default: the number of cores)")
+    study_options(p, "TOML parameter file (default: the paper-literal defaults, runs/base.toml)", "out/paper")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: exudyn-rk4)")
-    p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
-    p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_paper)
 
     p = sub.add_parser("calibrate", help="search r, s0, t_k, adhesion and initial state for the set closest to "
                                          "Table 3 that keeps the phenomenon")
-    p.add_argument("--config", help="TOML parameter file for everything not searched (default: the defaults)")
-    p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
-    p.add_argument("--out", default="out/calibrate", metavar="DIR", help="output folder (default: out/calibrate)")
+    study_options(p, "TOML parameter file for everything not searched (default: the defaults)", "out/calibrate")
     p.add_argument("--write", metavar="FILE", help="also write the calibrated config here, e.g. runs/calibrated.toml")
-    p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1, help="parallel processes (default: cores)")
-    p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
-    p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("stability", help="operating point, eigenvalues of the coupled system, stability maps")

@@ -64,9 +64,9 @@ from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, 
                                   ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
                                   ObjectConnectorCoordinateSpringDamperExt, ObjectGenericODE1, ObjectGenericODE2,
                                   NodeGenericODE2,
-                                  ObjectRotationalMass1D, SensorNode, SensorObject, SensorUserFunction)
+                                  ObjectRotationalMass1D, SensorNode, SensorObject)
 
-from electric.motor import park_didt, park_power, park_torque
+from electric.motor import park_torque
 
 from .adhesion import KIND_EQ4, law_mu
 from .reference import CURRENT_LIMIT, OMEGA_LIMIT

@@ -1,5 +1,4 @@
 """The induction motor of Eqs. (5)–(6) against the equivalent-circuit solution."""
-import cmath
 import math
 
 import pytest
