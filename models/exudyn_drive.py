@@ -111,11 +111,6 @@ class DriveItems:
     motor: str = "charges"
     params: object = None  # the DriveParameters the drive was built with
 
-    @property
-    def ode2_nodes(self):
-        """The drive's Node1D nodes in the order rotor, pinion, [gear,] wheel_l, wheel_r."""
-        names = ("rotor", "pinion", "gear", "wheel_l", "wheel_r")
-        return [self.nodes[n] for n in names if self.nodes.get(n) is not None]
 
 
 def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", creep_function="symbolic",
@@ -390,11 +385,8 @@ def sensor_data(mbs, items) -> dict:
             for name, sensor in items.sensors.items()}
 
 
-def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSeries, float]:
-    """The time series (one format for every solver) from the drive's sensors, and ∫p_el dt [J].
-    ``params`` defaults to the parameters the drive was built with; ``data`` to :func:`sensor_data`."""
-    params = params or items.params
-    data = data or sensor_data(mbs, items)
+def _states(data):
+    """(rows, t, the 12 states in ``models.timeseries.STATES`` order) from :func:`sensor_data`."""
     n = min(len(d) for d in data.values())
     t = data["phi_motor"][:n, 0]
     states = np.empty((n, 12))
@@ -402,6 +394,15 @@ def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSer
                              "omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r")):
         states[:, j] = data[col][:n, 1]
     states[:, 8:12] = data["motor"][:n, 1:5]
+    return n, t, states
+
+
+def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSeries, float]:
+    """The time series (one format for every solver) from the drive's sensors, and ∫p_el dt [J].
+    ``params`` defaults to the parameters the drive was built with; ``data`` to :func:`sensor_data`."""
+    params = params or items.params
+    data = data or sensor_data(mbs, items)
+    n, t, states = _states(data)
     V = data["V"][:n, 1] if "V" in data else None
     ts = derived_columns(params, t, states, creep_torques=(data["T_creep_l"][:n, 1], data["T_creep_r"][:n, 1]), V=V)
     E_el = float(data["motor"][n - 1, 5]) if n else 0.0
@@ -468,29 +469,20 @@ SOLVER_FORMS = {"exudyn-rk4": ("reduced", exu.DynamicSolverType.RK44),
 CHUNK_SECONDS = 0.5  # simulated time per SolveDynamic call: progress and divergence checks in between
 
 
-def _first_bad_row(ts):
-    """Index of the first row with a non-finite value or a state beyond the physical bounds, else None."""
+def _first_bad_row(states):
+    """(row, state name, value) of the first non-finite or unphysical state, or None; the bounds are
+    the reference model's."""
     from .reference import ANGLE_LIMIT
-    from .timeseries import INDEX
-    bad = ~np.all(np.isfinite(ts.data), axis=1)
-    for cols, limit in ((("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r"), ANGLE_LIMIT),
-                        (("omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r"), OMEGA_LIMIT),
-                        (("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q"), CURRENT_LIMIT)):
-        for c in cols:
-            with np.errstate(invalid="ignore"):
-                bad |= ~(np.abs(ts.data[:, INDEX[c]]) < limit)
-    rows = np.nonzero(bad)[0]
+    from .timeseries import STATES
+    limits = np.array([ANGLE_LIMIT] * 4 + [OMEGA_LIMIT] * 4 + [CURRENT_LIMIT] * 4)
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(states) < limits)  # NaN compares False: bad
+    rows = np.nonzero(bad.any(axis=1))[0]
     if not rows.size:
-        return None, None
+        return None
     i = int(rows[0])
-    row = ts.data[i]
-    for c in ("omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r", "i_s_alpha", "i_s_beta", "i_r_d",
-              "i_r_q", "phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r"):
-        v = row[INDEX[c]]
-        limit = OMEGA_LIMIT if c.startswith("omega") else CURRENT_LIMIT if c.startswith("i_") else ANGLE_LIMIT
-        if not abs(v) < limit:
-            return i, (c, v)
-    return i, ("a derived column", math.nan)
+    j = int(np.argmax(bad[i]))
+    return i, STATES[j], float(states[i, j])
 
 
 def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic", motor="charges"):
@@ -549,21 +541,20 @@ def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symboli
         done += n
         bar.update(done)
         if failure is None:
-            piece_ts, _ = timeseries_from_sensors(mbs, items, params, data)
-            bad, what = _first_bad_row(piece_ts)
+            _, t_piece, states = _states(data)
+            bad = _first_bad_row(states)
             if bad is not None:
-                failure = f"{what[0]} = {what[1]!r} left the physical range at t = {piece_ts.t[bad]:.6g} s"
+                failure = f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s"
     wall = time.perf_counter() - t0
     bar.close()
     merged = {k: np.concatenate([p[k] for p in pieces if len(p[k])], axis=0) for k in pieces[0]}
     ts, E_el = timeseries_from_sensors(mbs, items, params, merged)
     steps = n_steps
     if failure is not None:
-        bad, _ = _first_bad_row(ts)
+        bad = _first_bad_row(ts.states())
         if bad is not None:  # keep what is finite and physical
-            ts = TimeSeries(ts.data[:bad])
-            keep = {k: v[:bad] for k, v in merged.items()}
-            E_el = float(keep["motor"][-1, 5]) if bad else 0.0
+            ts = TimeSeries(ts.data[:bad[0]])
+            E_el = float(merged["motor"][bad[0] - 1, 5]) if bad[0] else 0.0
         steps = int(round(ts.t[-1] / sim.h)) if len(ts) else 0
     result = SimulationResult(params, ts, solver, steps, wall, E_el)
     if failure:
