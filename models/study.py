@@ -71,31 +71,57 @@ def default_jobs():
     return os.cpu_count() or 1
 
 
+def run_parallel(function, tasks, jobs, finish, died):
+    """Call ``function(*task)`` for every task in ``jobs`` processes (``jobs == 1``: in this process)
+    and pass each result to ``finish`` in the parent as it arrives. ``function`` must be importable by
+    name. If a worker process dies (killed, out of memory), every pending future fails with the pool,
+    so the tasks not yet finished run again, each in a fresh process of its own: the one that kills its
+    process is passed to ``finish(died(task))``, the others complete."""
+    from concurrent.futures.process import BrokenProcessPool
+    if jobs == 1:
+        for task in tasks:
+            finish(function(*task))
+        return
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    ctx = multiprocessing.get_context(method)
+    leftover = []
+    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=ctx) as pool:
+        futures = {pool.submit(function, *task): task for task in tasks}
+        for fut in as_completed(futures):
+            try:
+                result = fut.result()
+            except BrokenProcessPool:
+                leftover.append(futures[fut])
+                continue
+            finish(result)
+    for task in leftover:  # isolated: one process per task
+        with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+            try:
+                result = pool.submit(function, *task).result()
+            except BrokenProcessPool:
+                result = died(task)
+        finish(result)
+
+
 def run_variants(base, variants, solver, jobs=None, progress=True, label="study", on_result=None):
     """Run ``variants`` (list of ``(name, overrides)``) of ``base`` with ``solver`` in ``jobs`` processes.
 
     Returns the outcomes in the order of ``variants``. ``on_result(outcome)`` is called in the parent
     as each variant finishes (to save it at once, so that nothing computed is lost).
     """
-    jobs = jobs or default_jobs()
     bar = StudyProgress(label, len(variants), enabled=progress)
     outcomes = {}
-    tasks = [(name, base, overrides, solver) for name, overrides in variants]
-    if jobs == 1:
-        for task in tasks:
-            out = _run_one(task)
-            outcomes[out.name] = out
-            if on_result:
-                on_result(out)
-            bar.step(out)
-    else:
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=ctx) as pool:
-            futures = [pool.submit(_run_one, task) for task in tasks]
-            for fut in as_completed(futures):
-                out = fut.result()
-                outcomes[out.name] = out
-                if on_result:
-                    on_result(out)
-                bar.step(out)
+
+    def finish(out):
+        outcomes[out.name] = out
+        if on_result:
+            on_result(out)
+        bar.step(out)
+
+    def died(task):
+        name, _, overrides, _ = task
+        return VariantOutcome(name, overrides, None, "the worker process died while running this variant")
+
+    tasks = [((name, base, overrides, solver),) for name, overrides in variants]
+    run_parallel(_run_one, tasks, jobs or default_jobs(), finish, lambda task: died(task[0]))
     return [outcomes[name] for name, _ in variants]

@@ -14,11 +14,9 @@ import hashlib
 import itertools
 import json
 import math
-import multiprocessing
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -216,7 +214,7 @@ class Sweep:
 def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=False, scheduler=None,
               dask_local=None, progress=True):
     """Run (or resume) a sweep. Returns (rows, counts) with counts of run, skipped and failed variants."""
-    from .study import StudyProgress
+    from .study import StudyProgress, run_parallel
     table = [(variant_key(p), cols, p) for cols, p in variants(base, param_specs)]
     unique = {}
     for key, cols, p in table:
@@ -252,11 +250,11 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
         pass
     elif scheduler or dask_local:
         _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish)
-    elif (jobs or 1) == 1:
-        for key, p in todo:
-            finish(run_variant(key, p, solver, keep_timeseries))
     else:
-        _run_pool(todo, solver, keep_timeseries, jobs, finish)
+        def died(task):
+            return {"key": task[0], "status": "failed", "summary": {}, "timeseries": None,
+                    "error": "the worker process died while running this variant"}
+        run_parallel(_worker, [(key, p, solver, keep_timeseries) for key, p in todo], jobs or 1, finish, died)
     sweep.write_table()
     return table, {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
 
@@ -264,33 +262,6 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
 def _worker(key, params, solver, keep_timeseries):
     """Runs in the worker process: looks ``run_variant`` up there (picklable by name)."""
     return run_variant(key, params, solver, keep_timeseries)
-
-
-def _run_pool(todo, solver, keep_timeseries, jobs, finish):
-    """Process pool. If a worker process dies (killed, out of memory), every pending future fails with
-    the pool, so the variants not yet finished run again, each in a fresh process of its own: the one
-    that kills its process is recorded as failed, the others complete."""
-    from concurrent.futures.process import BrokenProcessPool
-    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-    ctx = multiprocessing.get_context(method)
-    leftover = []
-    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
-        futures = {pool.submit(_worker, key, p, solver, keep_timeseries): (key, p) for key, p in todo}
-        for fut in as_completed(futures):
-            try:
-                outcome = fut.result()
-            except BrokenProcessPool:
-                leftover.append(futures[fut])
-                continue
-            finish(outcome)
-    for key, p in leftover:  # isolated: one process per variant
-        with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
-            try:
-                outcome = pool.submit(_worker, key, p, solver, keep_timeseries).result()
-            except BrokenProcessPool:
-                outcome = {"key": key, "status": "failed", "summary": {}, "timeseries": None,
-                           "error": "the worker process died while running this variant"}
-        finish(outcome)
 
 
 def _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish):
