@@ -1,6 +1,5 @@
 """Electrical part of the drive: the three-phase asynchronous motor of the paper's Eqs. (5)–(7), and
 the inverter with field-oriented and traction control (``electric.foc``, issue 11)."""
-from .drive_sim import HeldSpeedResult, simulate_held_speed
 from .foc import (FOC_OUT_NAMES, FOC_STATE_NAMES, N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT,
                   N_TRACTION_STATE, TRACTION_OUT_NAMES, TRACTION_STATE_NAMES, FieldOrientedController,
                   FocConstants, FocInputs, FocOutputs, FocState, SupplyFOC, TractionConstants, TractionControl, TractionController, TractionInputs,
@@ -20,3 +19,12 @@ __all__ = [
     "N_FOC_STATE", "N_FOC_OUT", "N_TRACTION_STATE", "N_TRACTION_OUT",
     "simulate_held_speed", "HeldSpeedResult",
 ]
+
+
+def __getattr__(name):
+    # the held-speed simulation is compiled with numba: imported on first use, so that importing the package
+    # (and every command that does not compile, e.g. ``wheelset-drive --help``) does not load numba
+    if name in ("simulate_held_speed", "HeldSpeedResult"):
+        from . import drive_sim
+        return getattr(drive_sim, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -400,9 +400,55 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
+class _DeferNumbaBlasProbe:
+    """Keeps numba from importing scipy.linalg when it loads its first kernel: 0.2 s of a sweep command's
+    0.7 s start-up (``benchmarks/bench_sweep.py``).
+
+    numba's ``numba.np.arraymath`` probes for BLAS once, when it is imported (at numba's first compile or cache
+    load), by importing ``scipy.linalg.cython_blas``. The flag it sets only chooses between BLAS and a plain loop
+    inside ``np.correlate``/``np.convolve``, which no kernel of this package uses; ``np.dot`` and ``np.linalg``
+    look for scipy at their own compile time, and still find it, since the probe is put back right after.
+
+    An import hook (``sys.meta_path``) that acts only when ``numba.np.arraymath`` is imported, so commands that
+    never compile do not import numba. Installed by :func:`main`, in the command-line process only: where the
+    package is imported as a library, numba is left as it is."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "numba.np.arraymath":
+            return None
+        sys.meta_path.remove(self)
+        import importlib.util
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.loader is None or "scipy.linalg" in sys.modules:
+            return spec  # nothing to save: scipy is loaded anyway
+        exec_module = spec.loader.exec_module
+
+        def exec_without_probe(module):
+            import numba.np.linalg as numba_linalg
+            probe = numba_linalg.ensure_blas
+
+            def no_probe():
+                raise ImportError("BLAS probe deferred by wheelset-drive")
+
+            numba_linalg.ensure_blas = no_probe
+            try:
+                exec_module(module)
+            finally:
+                numba_linalg.ensure_blas = probe
+
+        spec.loader.exec_module = exec_without_probe
+        return spec
+
+    @classmethod
+    def install(cls):
+        if "numba.np.arraymath" not in sys.modules and not any(isinstance(f, cls) for f in sys.meta_path):
+            sys.meta_path.insert(0, cls())
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    _DeferNumbaBlasProbe.install()
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():

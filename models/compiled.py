@@ -8,8 +8,11 @@ from numba import njit
 from electric.foc import foc_step, pwm_voltage, traction_step
 from electric.motor import park_didt, park_power, park_torque, supply_voltage
 
+from . import numba_cache
 from .adhesion import KIND_EQ4, eq4_mu, polach_mu
 from .contact import creep_speed, running_resistance, wheel_law
+
+numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
 
 didt = njit(cache=True)(park_didt)
 torque = njit(cache=True)(park_torque)

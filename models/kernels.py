@@ -11,6 +11,7 @@ from numba import njit
 
 from electric.motor import MotorConstants
 
+from . import numba_cache
 from .compiled import (didt as _didt, foc as _foc, law_at as _law_at, law_creep_torque as _law_creep_torque,
                        power as _power, pwm as _pwm, resistance as _resistance, speed_reg as _speed_reg,
                        supply as _supply, torque as _torque, traction as _traction,
@@ -19,6 +20,8 @@ from .contact import ContactScalars, contact_scalars, contact_tables, law_coeffi
 from .drivetrain import matrices
 from .results import ANGLE_LIMIT, CURRENT_LIMIT, OMEGA_LIMIT, SPEED_LIMIT, TORQUE_LIMIT
 from .timeseries import STATES
+
+numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
 
 N_STATES = len(STATES)  # 16; y[N_STATES] is the energy accumulator
 

@@ -84,3 +84,32 @@ def test_simulate_with_exudyn_solvers_gives_the_reference_columns(tmp_path, solv
     a, b = runs["reference"], runs[solver]
     tol = 1e-9 if solver == "exudyn-rk4" else 1e-2
     assert np.max(np.abs(a["omega_motor"] - b["omega_motor"])) < tol * 100
+
+
+def test_the_command_line_loads_its_kernels_without_scipy_and_numba_linalg_still_works():
+    """models.cli defers numba's BLAS probe (0.2 s of start-up): the kernel loads without importing
+    scipy.linalg, and a numba function using np.dot still compiles and agrees with numpy afterwards."""
+    import subprocess
+    import sys
+    code = (
+        "import sys\n"
+        "from models.cli import _DeferNumbaBlasProbe\n"
+        "_DeferNumbaBlasProbe.install()\n"
+        "from models import loads_config, simulate\n"
+        "r = simulate(loads_config('', ['simulation.t_end=0.01']), 'reference', progress=False)\n"
+        "print('scipy.linalg after the kernel:', 'scipy.linalg' in sys.modules)\n"
+        "import numpy as np\n"
+        "from numba import njit\n"
+        "dot = njit(lambda a, b: np.dot(a, b))\n"
+        "a = np.arange(1.0, 5.0)\n"
+        "print('dot:', dot(a, a), float(a @ a))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = dict(line.split(": ", 1) for line in out.stdout.splitlines() if ": " in line)
+    try:
+        import scipy  # noqa: F401  (the probe matters only where scipy is installed)
+        assert lines["scipy.linalg after the kernel"] == "False"
+    except ImportError:
+        pass
+    got, expected = lines["dot"].split()
+    assert float(got) == float(expected) == 30.0
