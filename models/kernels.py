@@ -24,6 +24,7 @@ from .timeseries import STATES
 numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
 
 N_STATES = len(STATES)  # 16; y[N_STATES] is the energy accumulator
+N_Y = N_STATES + 1  # the length of the kernels' state vector, a compile-time constant in the specialised kernels
 
 
 # -- compiled kernel ----------------------------------------------------------------------------
@@ -511,33 +512,51 @@ def specialised(combo):
 def _make_line(KL, KR, PATCH, RELAX, VEH):
     @njit(cache=True)
     def rk4_run_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct, cs, cl, cr):
-        n = y.shape[0]
-        k1 = np.empty(n)
-        k2 = np.empty(n)
-        k3 = np.empty(n)
-        k4 = np.empty(n)
+        if y.shape[0] != N_Y:
+            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        n = N_Y
+        dk = np.empty(n)
+        acc = np.empty(n)
         tmp = np.empty(n)
         row = row0
         half = 0.5 * h
         for s in range(n_steps):
             step = step0 + s
             t = t0 + step * h
-            # the step written out: as an inlined step function it ran ~30 % slower and compiled 2x longer
             ua0, ub0 = _supply(t, km)
             ua1, ub1 = _supply(t + half, km)
             ua2, ub2 = _supply(t + h, km)
-            _rhs_spec(ua0, ub0, y, k1, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+            # the four stages in a loop around one right-hand side: numba copies an inlined function once per call
+            # site, so four written-out calls compiled four right-hand sides with their laws (2.6-3.9x the compile time,
+            # measured; an inlined step function instead ran 1.35x slower). acc sums k1 + 2·k2 + 2·k3 + k4 in the order
+            # of that expression in rk4_run: the step is the same, bit for bit (tests/test_kernels_specialised.py)
             for i in range(n):
-                tmp[i] = y[i] + half * k1[i]
-            _rhs_spec(ua1, ub1, tmp, k2, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                tmp[i] = y[i]
+            for stage in range(4):
+                if stage == 0:
+                    ua, ub = ua0, ub0
+                elif stage == 3:
+                    ua, ub = ua2, ub2
+                else:
+                    ua, ub = ua1, ub1
+                _rhs_spec(ua, ub, tmp, dk, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                if stage == 0:
+                    for i in range(n):
+                        acc[i] = dk[i]
+                        tmp[i] = y[i] + half * dk[i]
+                elif stage == 1:
+                    for i in range(n):
+                        acc[i] += 2.0 * dk[i]
+                        tmp[i] = y[i] + half * dk[i]
+                elif stage == 2:
+                    for i in range(n):
+                        acc[i] += 2.0 * dk[i]
+                        tmp[i] = y[i] + h * dk[i]
+                else:
+                    for i in range(n):
+                        acc[i] += dk[i]
             for i in range(n):
-                tmp[i] = y[i] + half * k2[i]
-            _rhs_spec(ua1, ub1, tmp, k3, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-            for i in range(n):
-                tmp[i] = y[i] + h * k3[i]
-            _rhs_spec(ua2, ub2, tmp, k4, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-            for i in range(n):
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                y[i] += h / 6.0 * acc[i]
             status = _check(y)
             if status != 0:
                 return status, s + 1, row - row0
@@ -577,11 +596,11 @@ def _make_batch(KL, KR, RELAX, VEH):
 
     @njit(cache=True)
     def rk4_batch(Y, h, n_steps, stride, out, Iinv, K, C, KM, CS, CL, CR, ct, status, done, rows):
-        n = Y.shape[1]
-        k1 = np.empty(n)
-        k2 = np.empty(n)
-        k3 = np.empty(n)
-        k4 = np.empty(n)
+        if Y.shape[1] != N_Y:
+            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        n = N_Y
+        dk = np.empty(n)
+        acc = np.empty(n)
         tmp = np.empty(n)
         for v in range(Y.shape[0]):
             m = KM[v]
@@ -603,22 +622,37 @@ def _make_batch(KL, KR, RELAX, VEH):
             half = 0.5 * h
             for step in range(n_steps):
                 t = 0.0 + step * h
-                # the step of rk4_run_spec, written out
+                # the step of rk4_run_spec, its stages in the same loop
                 ua0, ub0 = _supply(t, km)
                 ua1, ub1 = _supply(t + half, km)
                 ua2, ub2 = _supply(t + h, km)
-                _rhs_spec(ua0, ub0, y, k1, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
                 for i in range(n):
-                    tmp[i] = y[i] + half * k1[i]
-                _rhs_spec(ua1, ub1, tmp, k2, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                    tmp[i] = y[i]
+                for stage in range(4):
+                    if stage == 0:
+                        ua, ub = ua0, ub0
+                    elif stage == 3:
+                        ua, ub = ua2, ub2
+                    else:
+                        ua, ub = ua1, ub1
+                    _rhs_spec(ua, ub, tmp, dk, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                    if stage == 0:
+                        for i in range(n):
+                            acc[i] = dk[i]
+                            tmp[i] = y[i] + half * dk[i]
+                    elif stage == 1:
+                        for i in range(n):
+                            acc[i] += 2.0 * dk[i]
+                            tmp[i] = y[i] + half * dk[i]
+                    elif stage == 2:
+                        for i in range(n):
+                            acc[i] += 2.0 * dk[i]
+                            tmp[i] = y[i] + h * dk[i]
+                    else:
+                        for i in range(n):
+                            acc[i] += dk[i]
                 for i in range(n):
-                    tmp[i] = y[i] + half * k2[i]
-                _rhs_spec(ua1, ub1, tmp, k3, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-                for i in range(n):
-                    tmp[i] = y[i] + h * k3[i]
-                _rhs_spec(ua2, ub2, tmp, k4, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-                for i in range(n):
-                    y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                    y[i] += h / 6.0 * acc[i]
                 st = _check(y)
                 if st != 0:
                     status[v] = st
@@ -636,11 +670,11 @@ def _make_foc(KL, KR, PATCH, RELAX, VEH):
     @njit(cache=True)
     def rk4_run_foc_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct, n_sub, chi, cp, fstate,
                          fout, tp, tstate, tout, hold, use_pwm, u_dc, f_sw, cs, cl, cr):
-        n = y.shape[0]
-        k1 = np.empty(n)
-        k2 = np.empty(n)
-        k3 = np.empty(n)
-        k4 = np.empty(n)
+        if y.shape[0] != N_Y:
+            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        n = N_Y
+        dk = np.empty(n)
+        acc = np.empty(n)
         tmp = np.empty(n)
         row = row0
         half = 0.5 * h
@@ -660,18 +694,34 @@ def _make_foc(KL, KR, PATCH, RELAX, VEH):
             else:
                 ua0 = ua1 = ua2 = hold[0]
                 ub0 = ub1 = ub2 = hold[1]
-            _rhs_spec(ua0, ub0, y, k1, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+            # the stages of rk4_run_spec
             for i in range(n):
-                tmp[i] = y[i] + half * k1[i]
-            _rhs_spec(ua1, ub1, tmp, k2, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                tmp[i] = y[i]
+            for stage in range(4):
+                if stage == 0:
+                    ua, ub = ua0, ub0
+                elif stage == 3:
+                    ua, ub = ua2, ub2
+                else:
+                    ua, ub = ua1, ub1
+                _rhs_spec(ua, ub, tmp, dk, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                if stage == 0:
+                    for i in range(n):
+                        acc[i] = dk[i]
+                        tmp[i] = y[i] + half * dk[i]
+                elif stage == 1:
+                    for i in range(n):
+                        acc[i] += 2.0 * dk[i]
+                        tmp[i] = y[i] + half * dk[i]
+                elif stage == 2:
+                    for i in range(n):
+                        acc[i] += 2.0 * dk[i]
+                        tmp[i] = y[i] + h * dk[i]
+                else:
+                    for i in range(n):
+                        acc[i] += dk[i]
             for i in range(n):
-                tmp[i] = y[i] + half * k2[i]
-            _rhs_spec(ua1, ub1, tmp, k3, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-            for i in range(n):
-                tmp[i] = y[i] + h * k3[i]
-            _rhs_spec(ua2, ub2, tmp, k4, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-            for i in range(n):
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                y[i] += h / 6.0 * acc[i]
             status = _check(y)
             if status != 0:
                 return status, s + 1, row - row0
