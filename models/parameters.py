@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 import numbers
 import os
@@ -51,6 +52,7 @@ class ConfigTypeError(ConfigError, TypeError):
     :class:`ConfigError` and a ``TypeError``; the message names it, its value and the allowed types."""
 
 
+@functools.lru_cache(maxsize=None)  # per annotation string: a stability map builds thousands of parameter sets
 def _allowed_types(annotation: str):
     """The runtime check of a section field's annotation (the modules use postponed annotations, so
     they are strings): ``"float"`` → a real number (not a bool), ``"float | None"`` → also None,
@@ -82,18 +84,19 @@ def check_field_types(section: str, obj) -> None:
     """Refuse a field of the dataclass ``obj`` (a section ``[section]``) whose value does not match its
     annotation, e.g. ``Drivetrain(k2=True)`` or ``Simulation(h="1e-4")``: one generic check for every
     section, read from the dataclass fields."""
-    for f in dataclasses.fields(obj):
-        if not f.init:
-            continue
-        rule = _allowed_types(f.type)
-        if rule is None:
-            continue
-        ok, what = rule
+    for f, (ok, what) in _type_rules(type(obj)):
         value = getattr(obj, f.name)
         if not ok(value):
             default = f"; default {f.default!r}" if f.default is not dataclasses.MISSING else ""
             raise ConfigTypeError(f"{section}.{f.name} = {value!r} ({type(value).__name__}): must be {what}"
                                   f"{default}")
+
+
+@functools.lru_cache(maxsize=None)
+def _type_rules(cls):
+    """(field, (predicate, description)) of the init fields of section ``cls`` that have a type rule."""
+    return tuple((f, rule) for f in dataclasses.fields(cls) if f.init
+                 for rule in [_allowed_types(f.type)] if rule is not None)
 
 
 class _Checked:
@@ -341,8 +344,14 @@ SECTIONS = {"motor": InductionMotor, "drivetrain": Drivetrain, "wheelset": Wheel
 _DERIVED = {Control: ("wheel_radius",)}
 
 
+@functools.lru_cache(maxsize=None)
 def _fields(cls):
-    return [f.name for f in dataclasses.fields(cls) if f.init and f.name not in _DERIVED.get(cls, ())]
+    return tuple(f.name for f in dataclasses.fields(cls) if f.init and f.name not in _DERIVED.get(cls, ()))
+
+
+@functools.lru_cache(maxsize=None)
+def _defaults(cls):
+    return {f.name: f.default for f in dataclasses.fields(cls)}
 
 
 @dataclass(frozen=True)
@@ -551,7 +560,7 @@ def _build_sections(data: dict) -> dict:
 
 
 def _check_type(section, key, value, cls):
-    default = {f.name: f.default for f in dataclasses.fields(cls)}[key]
+    default = _defaults(cls)[key]
     where = f"{section}.{key} = {value!r}"
     if key in ("adhesion", "adhesion_l", "adhesion_r"):
         return  # checked in make_adhesion_law
