@@ -145,7 +145,10 @@ def floor_args(params):
                  + [k.Rs, k.Rr, k.p, k.M, k.Lrr, k.g_s, k.g_m]
                  + [ct.r_l, ct.r_r, ct.N_l, ct.N_r, params.V, ct.relaxation_length, ct.s_reg, ct.v_min, k.g_r,
                     ct.vehicle_mass, ct.res_a, ct.res_b, ct.res_c], dtype=float)
-    # P[18] is r_l and P[26] g_r (the layout of rhs above)
+    # P[18] is r_l and P[26] g_r (the layout of rhs above). A tuple, not an array: an array passed to the
+    # inlined right-hand side is reference-counted at every call (the same reason the package's kernels take
+    # their constants as tuples)
+    P = tuple(float(v) for v in P)
     cl = tuple(float(v) for v in ct.coeffs[ct.law_l])
     cr = tuple(float(v) for v in ct.coeffs[ct.law_r])
     return P, cl, cr, k.u_amp, k.omega_e

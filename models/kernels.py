@@ -414,7 +414,9 @@ def rk4_run_vehicle(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, kms
 def _rhs_spec(u_alpha, u_beta, y, dy, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH):
     """:func:`_rhs` for the law kinds ``KL``, ``KR`` (coefficient tuples ``cl``, ``cr``; with ``PATCH`` the
     law under each wheel from the table ``ct`` instead) and the features ``RELAX``, ``VEH``; ``cs`` the
-    ``ContactScalars``."""
+    ``ContactScalars``. ``Iinv``, ``K`` and ``C`` are tuples (:func:`_constants`), K and C row by row: arrays
+    passed to an inlined function are reference-counted at every call, and where LLVM does not unroll the
+    stage loop (the larger combinations) that cost 1.3x the run time (measured, Polach with the vehicle)."""
     T_motor = _torque(y[8], y[9], y[10], y[11], km)
     V = y[15]
     if PATCH:
@@ -440,24 +442,24 @@ def _rhs_spec(u_alpha, u_beta, y, dy, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PA
     # Eq. (1) row by row as in _rhs, the terms of K's and C's structural zeros (SPARSITY) left out: adding
     # 0·y changes no sum, so the result is the same
     f = 0.0
-    f -= K[0, 0] * y[0] + C[0, 0] * y[4]
-    f -= K[0, 1] * y[1] + C[0, 1] * y[5]
+    f -= K[0] * y[0] + C[0] * y[4]
+    f -= K[1] * y[1] + C[1] * y[5]
     f += T_motor
     dy[4] = Iinv[0] * f
     f = 0.0
-    f -= K[1, 0] * y[0] + C[1, 0] * y[4]
-    f -= K[1, 1] * y[1] + C[1, 1] * y[5]
-    f -= K[1, 2] * y[2] + C[1, 2] * y[6]
-    f -= K[1, 3] * y[3] + C[1, 3] * y[7]
+    f -= K[4] * y[0] + C[4] * y[4]
+    f -= K[5] * y[1] + C[5] * y[5]
+    f -= K[6] * y[2] + C[6] * y[6]
+    f -= K[7] * y[3] + C[7] * y[7]
     dy[5] = Iinv[1] * f
     f = 0.0
-    f -= K[2, 1] * y[1] + C[2, 1] * y[5]
-    f -= K[2, 2] * y[2] + C[2, 2] * y[6]
+    f -= K[9] * y[1] + C[9] * y[5]
+    f -= K[10] * y[2] + C[10] * y[6]
     f -= T_l
     dy[6] = Iinv[2] * f
     f = 0.0
-    f -= K[3, 1] * y[1] + C[3, 1] * y[5]
-    f -= K[3, 3] * y[3] + C[3, 3] * y[7]
+    f -= K[13] * y[1] + C[13] * y[5]
+    f -= K[15] * y[3] + C[15] * y[7]
     f -= T_r
     dy[7] = Iinv[3] * f
     dy[0] = y[4]
@@ -487,6 +489,16 @@ def sparsity_holds(K, C):
     return all(K[i, j] == 0.0 and C[i, j] == 0.0 for i, j in SPARSITY)
 
 
+@njit(cache=True, inline="always")
+def _constants(Iinv, K, C):
+    """``Iinv`` (4,) and ``K``, ``C`` (4, 4) as tuples of floats, K and C row by row (for :func:`_rhs_spec`)."""
+    return ((Iinv[0], Iinv[1], Iinv[2], Iinv[3]),
+            (K[0, 0], K[0, 1], K[0, 2], K[0, 3], K[1, 0], K[1, 1], K[1, 2], K[1, 3],
+             K[2, 0], K[2, 1], K[2, 2], K[2, 3], K[3, 0], K[3, 1], K[3, 2], K[3, 3]),
+            (C[0, 0], C[0, 1], C[0, 2], C[0, 3], C[1, 0], C[1, 1], C[1, 2], C[1, 3],
+             C[2, 0], C[2, 1], C[2, 2], C[2, 3], C[3, 0], C[3, 1], C[3, 2], C[3, 3]))
+
+
 _SPECIALISED = {}
 
 
@@ -511,9 +523,10 @@ def specialised(combo):
 
 def _make_line(KL, KR, PATCH, RELAX, VEH):
     @njit(cache=True)
-    def rk4_run_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct, cs, cl, cr):
+    def rk4_run_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv_a, K_a, C_a, km, ct, cs, cl, cr):
         if y.shape[0] != N_Y:
             raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        Iinv, K, C = _constants(Iinv_a, K_a, C_a)
         n = N_Y
         dk = np.empty(n)
         acc = np.empty(n)
@@ -526,10 +539,11 @@ def _make_line(KL, KR, PATCH, RELAX, VEH):
             ua0, ub0 = _supply(t, km)
             ua1, ub1 = _supply(t + half, km)
             ua2, ub2 = _supply(t + h, km)
-            # the four stages in a loop around one right-hand side: numba copies an inlined function once per call
-            # site, so four written-out calls compiled four right-hand sides with their laws (2.6-3.9x the compile time,
-            # measured; an inlined step function instead ran 1.35x slower). acc sums k1 + 2·k2 + 2·k3 + k4 in the order
-            # of that expression in rk4_run: the step is the same, bit for bit (tests/test_kernels_specialised.py)
+            # the four stages in a loop around one right-hand side: numba copies an inlined function once per
+            # call site, so four written-out calls compiled four right-hand sides with their laws (2.6-3.9x the
+            # compile time, measured; an inlined step function instead ran 1.35x slower). acc sums
+            # k1 + 2·k2 + 2·k3 + k4 in the order of that expression in rk4_run: the step is the same, bit for bit
+            # (tests/test_kernels_specialised.py)
             for i in range(n):
                 tmp[i] = y[i]
             for stage in range(4):
@@ -612,9 +626,7 @@ def _make_batch(KL, KR, RELAX, VEH):
             b = CR[v]
             cr = (b[0], b[1], b[2], b[3], b[4], b[5])
             y = Y[v]
-            Iv = Iinv[v]
-            Kv = K[v]
-            Cv = C[v]
+            Iv, Kv, Cv = _constants(Iinv[v], K[v], C[v])
             ov = out[v]
             row = 1  # out[v, 0]: the initial state, written by the caller
             status[v] = 0
@@ -668,10 +680,11 @@ def _make_batch(KL, KR, RELAX, VEH):
 
 def _make_foc(KL, KR, PATCH, RELAX, VEH):
     @njit(cache=True)
-    def rk4_run_foc_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct, n_sub, chi, cp, fstate,
-                         fout, tp, tstate, tout, hold, use_pwm, u_dc, f_sw, cs, cl, cr):
+    def rk4_run_foc_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv_a, K_a, C_a, km, ct, n_sub, chi, cp,
+                         fstate, fout, tp, tstate, tout, hold, use_pwm, u_dc, f_sw, cs, cl, cr):
         if y.shape[0] != N_Y:
             raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        Iinv, K, C = _constants(Iinv_a, K_a, C_a)
         n = N_Y
         dk = np.empty(n)
         acc = np.empty(n)
