@@ -143,6 +143,26 @@ def test_a_dying_worker_is_recorded_and_the_others_finish(tmp_path, monkeypatch)
     assert counts["failed"] == 1
 
 
+def test_a_batched_sweep_too_small_for_a_pool_runs_in_this_process(tmp_path, monkeypatch):
+    """Below POOL_MIN_WORK the batched chunks run here (forking costs more than the work); above, in a pool."""
+    pools = []
+    real = sw._fork_pool
+    monkeypatch.setattr(sw, "_fork_pool", lambda jobs: pools.append(jobs) or real(jobs))
+    sw.run_sweep(SHORT, ["c2=10,20"], tmp_path / "small", "reference", jobs=2, progress=False)
+    assert pools == []
+    # the estimate by hand: two variants' checks and steps against the threshold
+    from models.results import run_steps
+    steps = run_steps(SHORT)[0]
+    assert 2 * (sw.CHECK_TIME + sw.STEP_TIME * steps) < sw.POOL_MIN_WORK
+    monkeypatch.setattr(sw, "POOL_MIN_WORK", 0.0)
+    sw.run_sweep(SHORT, ["c2=10,20"], tmp_path / "pooled", "reference", jobs=2, progress=False)
+    assert pools == [2]
+    small, pooled = rows(tmp_path / "small"), rows(tmp_path / "pooled")
+    for r in small + pooled:
+        r.pop("wall_time_s")
+    assert small == pooled
+
+
 def test_the_batched_sweep_gives_the_one_at_a_time_results(tmp_path):
     specs = ["k2+k3=1e7,6.9e7", "c2+c3=0,50,200", "adhesion=dry,polach-dry"]
     sw.run_sweep(SHORT, specs, tmp_path / "one", "reference", jobs=1, progress=False, batch=False)
@@ -181,6 +201,7 @@ def test_a_dying_worker_in_a_batch_is_isolated(tmp_path, monkeypatch):
 
     monkeypatch.setattr(sw, "run_batch", dying_batch)
     monkeypatch.setattr(sw, "run_variant", dying)
+    monkeypatch.setattr(sw, "POOL_MIN_WORK", 0.0)  # this sweep is small enough to run in-process otherwise
     _, counts = sw.run_sweep(SHORT, ["c2=10,20,30,40,50,60"], tmp_path / "s", "reference", jobs=2, progress=False)
     got = {r["drivetrain.c2"]: r for r in rows(tmp_path / "s")}
     assert got["30.0"]["status"] == "failed" and "worker process died" in got["30.0"]["error"]

@@ -281,7 +281,7 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
     batches = _batch_groups(unique, solver) if solver == "reference" and batch else {}
     pool = None
     try:
-        if batches and not (scheduler or dask_local) and (jobs or 1) > 1:
+        if batches and not (scheduler or dask_local) and (jobs or 1) > 1 and _worth_a_pool(unique):
             pool = _fork_pool(effective_jobs(jobs, len(unique)))
         checks = _pre_run_checks(unique, solver, allow_large, pool, jobs or 1)
         for key in unique:  # the first failing variant in order, before any run
@@ -366,6 +366,24 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
 
 #: Variants per batch at most (each holds its time series in memory until the batch is done).
 BATCH_SIZE = 64
+
+#: Estimated work [s] below which a batched sweep runs in this process: forking the workers and sending them
+#: the batches costs about 0.03-0.05 s (benchmarks/bench_sweep.py, a 2-variant sweep with --jobs 1 and 2).
+POOL_MIN_WORK = 0.1
+#: The estimate's parts, measured on the reference (benchmarks/bench_reference.py, bench_sweep.py): the pre-run
+#: checks of a variant [s], an RK4 step of the batched kernel [s].
+CHECK_TIME, STEP_TIME = 2e-3, 3e-7
+
+
+def _worth_a_pool(unique):
+    """Whether the variants' estimated work (checks and steps) is worth a process pool."""
+    from ..results import run_steps
+    work = 0.0
+    for _, p in unique.values():
+        work += CHECK_TIME + STEP_TIME * run_steps(p)[0]
+        if work >= POOL_MIN_WORK:
+            return True
+    return False
 
 
 def _batch_groups(unique, solver):
