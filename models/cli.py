@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import math
 import os
 import sys
@@ -474,5 +475,26 @@ def main(argv=None) -> int:
         return 130
 
 
+def run() -> None:
+    """The ``wheelset-drive`` console script: :func:`main`, then a fast exit.
+
+    Python's teardown of a process that has loaded numba (freeing every module and compiled library) takes
+    0.1-0.14 s, a fifth of a short command (measured with ``benchmarks/bench_sweep.py``). Every file a command
+    writes is closed when :func:`main` returns, so the exit handlers run (``atexit``: logging, multiprocessing,
+    numba's, matplotlib's), stdout and stderr are flushed, and the process ends with ``os._exit``, without the
+    teardown. An exception that escapes :func:`main` (a bug) takes the normal way out, with its traceback."""
+    code = main()
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)  # CPython's own, the one sys.exit would run
+    if run_exit_handlers is None or not (code is None or isinstance(code, int)):
+        sys.exit(code)
+    run_exit_handlers()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe (wheelset-drive ... | head) or stream: nothing to flush to
+            pass
+    os._exit(code or 0)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

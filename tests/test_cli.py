@@ -1,4 +1,5 @@
 """The simulate command: files written, reloadable config, clear errors before any work."""
+import csv
 import json
 from pathlib import Path
 
@@ -8,6 +9,8 @@ import pytest
 
 from models import COLUMNS, TimeSeries, load_config
 from models.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
 
 BASE = Path(__file__).resolve().parents[1] / "runs" / "base.toml"
 
@@ -113,3 +116,29 @@ def test_the_command_line_loads_its_kernels_without_scipy_and_numba_linalg_still
         pass
     got, expected = lines["dot"].split()
     assert float(got) == float(expected) == 30.0
+
+
+def test_the_console_script_exits_fast_with_its_code_and_complete_files(tmp_path):
+    """models.cli.run ends the process with os._exit after main: the exit code, the printed lines and the
+    files written must be those of a normal exit, and the exit handlers must still run."""
+    import subprocess
+    import sys
+    marker = tmp_path / "atexit_ran"
+    code = ("import atexit, sys\n"
+            f"atexit.register(lambda: open({str(marker)!r}, 'w').write('yes'))\n"
+            "from models.cli import run\n"
+            "sys.argv = ['wheelset-drive'] + sys.argv[1:]\n"
+            "run()\n")
+    out_dir = tmp_path / "s"
+    ok = subprocess.run([sys.executable, "-c", code, "sweep", str(ROOT / "runs" / "base.toml"), "--param", "c2=10,20",
+                         "--set", "simulation.t_end=0.01", "--out", str(out_dir), "--quiet"],
+                        capture_output=True, text=True, timeout=300)
+    assert ok.returncode == 0, ok.stderr
+    assert "sweep: 2 variants" in ok.stdout and "written:" in ok.stdout  # both lines reach the pipe
+    assert marker.read_text() == "yes"
+    with open(out_dir / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    bad = subprocess.run([sys.executable, "-c", code, "sweep", str(ROOT / "runs" / "base.toml"), "--param", "c2=abc",
+                          "--out", str(tmp_path / "b")], capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "drivetrain.c2 = 'abc'" in bad.stderr
