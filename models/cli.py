@@ -482,10 +482,13 @@ def run() -> None:
     0.1-0.14 s, a fifth of a short command (measured with ``benchmarks/bench_sweep.py``). Every file a command
     writes is closed when :func:`main` returns, so the exit handlers run (``atexit``: logging, multiprocessing,
     numba's, matplotlib's), stdout and stderr are flushed, and the process ends with ``os._exit``, without the
-    teardown. An exception that escapes :func:`main` (a bug) takes the normal way out, with its traceback."""
+    teardown. An exception that escapes :func:`main` (a bug) takes the normal way out, with its traceback, and
+    so does a run under a profiler or a tracer."""
     code = main()
     run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)  # CPython's own, the one sys.exit would run
-    if run_exit_handlers is None or not (code is None or isinstance(code, int)):
+    # under a profiler or tracer (python -m cProfile, coverage) the normal way out: they write their data there
+    traced = sys.getprofile() is not None or sys.gettrace() is not None
+    if run_exit_handlers is None or traced or not (code is None or isinstance(code, int)):
         sys.exit(code)
     run_exit_handlers()
     for stream in (sys.stdout, sys.stderr):
