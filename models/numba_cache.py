@@ -7,12 +7,12 @@ after an edit there, numba would load the old machine code and run the old equat
 
 :func:`install` puts a cache locator in front of numba's own ones. For a function defined in this package it
 keeps numba's choice of cache folder (``NUMBA_CACHE_DIR``, else the source's ``__pycache__``, else the user's
-cache folder) and replaces the stamp by a hash over the defining file and every package module it imports,
-directly or through others (read from the top-level ``import`` lines: compiled code sees only module
-globals). Any edit to
-one of them recompiles the kernel once; an edit elsewhere (the command line, the studies) does not. Functions
-outside the package are left to numba's locators. Installed when ``models.compiled`` and ``models.kernels``
-are imported, before their first ``@njit(cache=True)``.
+cache folder) and replaces the stamp by a hash over the defining file, the file that applies ``njit`` to it
+(``compiled.py`` wraps functions of other files) and every package module these import, directly or through
+others (read from the top-level ``import`` lines: compiled code sees only module globals). Any edit to one of
+them recompiles the kernel once; an edit elsewhere (the command line, the studies) does not. Functions outside
+the package, and a package whose files cannot be read, are left to numba's locators. Installed when
+``models.compiled`` and ``models.kernels`` are imported, before their first ``@njit(cache=True)``.
 """
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ import functools
 import hashlib
 import os
 import re
+import sys
 from pathlib import Path
 
 from numba.core import caching
@@ -27,9 +28,11 @@ from numba.core import caching
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("electric", "models")
 
-# ``from X import a, b`` / ``from X import (a, b`` (first line) / ``import X`` at a module's top level: compiled
-# code sees only module globals (numba compiles no import statement), so imports inside functions do not count
-_IMPORT = re.compile(r"^(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+\(?([\w \t,]*)|import[ \t]+([\w., \t]+))",
+# ``from X import a, b`` / ``from X import (a,\n b)`` / ``import X`` at a module's top level: compiled code sees
+# only module globals (numba compiles no import statement), so imports inside functions do not count. The forms
+# this does not read (an import indented in a top-level ``if``/``try``, a backslash continuation) are caught by
+# tests/test_numba_cache.py, which compares this reading with Python's own parse of every package file.
+_IMPORT = re.compile(r"^(?:from[ \t]+(\.*[\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[\w \t,]*)|import[ \t]+([\w., \t]+))",
                      re.MULTILINE)
 
 
@@ -64,7 +67,8 @@ def imported_modules(path: Path) -> set[str]:
                 base = package.split(".")[:len(package.split(".")) - (level - 1)]
                 stem = ".".join(base + ([stem.lstrip(".")] if stem.lstrip(".") else []))
             # ``from pkg import module`` names that module; ``from module import thing`` the module itself
-            subs = [f"{stem}.{n.strip().split(' ')[0]}" for n in names.split(",") if n.strip()]
+            names = names.strip("()")
+            subs = [f"{stem}.{n.split()[0]}" for n in names.split(",") if n.strip()]
             modules = [sub for sub in subs if _module_file(sub) is not None]
             candidates = modules if modules and len(modules) == len(subs) else [stem] + modules
         for candidate in candidates:
@@ -114,9 +118,9 @@ class PackageSourceLocator(caching._CacheLocator):
     # numba's locators as they stood before install(): the one that would have served the function
     numba_locators: tuple = ()
 
-    def __init__(self, numba_locator, py_file: Path):
+    def __init__(self, numba_locator, files):
         self._numba_locator = numba_locator
-        self._files = source_files(py_file)
+        self._files = files
 
     def ensure_cache_path(self):
         self._numba_locator.ensure_cache_path()
@@ -139,11 +143,33 @@ class PackageSourceLocator(caching._CacheLocator):
             return None
         if not path.is_file() or _module_file(_module_name(path)) != path:
             return None
+        try:
+            # the file that applies the decorator counts too: compiled.py wraps functions of contact.py, motor.py
+            # and foc.py, and a change of its jit options there must recompile them
+            files = tuple(sorted(set(source_files(path)) | set(source_files(_decorating_file(path)))))
+            source_stamp(files)
+        except (OSError, UnicodeDecodeError, ValueError):  # an unreadable module: numba's own locators decide
+            return None
         for locator_class in cls.numba_locators:
             locator = locator_class.from_function(py_func, py_file)
             if locator is not None:
-                return cls(locator, path)
+                return cls(locator, files)
         return None
+
+
+def _decorating_file(defining: Path) -> Path:
+    """The package file whose code is applying ``njit`` now (the nearest package frame outside this module and
+    numba), or ``defining`` if there is none."""
+    frame = sys._getframe(1)
+    here = Path(__file__).resolve()
+    while frame is not None:
+        name = frame.f_code.co_filename
+        if name.endswith(".py") and not name.startswith("<"):
+            path = Path(name).resolve()
+            if path != here and path.is_relative_to(ROOT) and _module_file(_module_name(path)) == path:
+                return path
+        frame = frame.f_back
+    return defining
 
 
 def install():

@@ -38,11 +38,14 @@ def test_the_import_lines_are_read_as_python_reads_them(tmp_path, monkeypatch):
     for name in ("__init__.py", "a.py", "b.py", "c.py", "d.py", "sub/__init__.py", "sub/e.py"):
         (pkg / name).write_text("")
     (pkg / "a.py").write_text("from . import b\nfrom .sub import e\nimport models.c as cc\n"
+                              "from . import (c,\n    d)\n"
                               "def f():\n    from . import d\n")
     monkeypatch.setattr(numba_cache, "ROOT", tmp_path)
     got = numba_cache.imported_modules(pkg / "a.py")
-    # the function-local import of d does not count; `from . import b` is b, not the package
-    assert got == {"models.b", "models.sub.e", "models.c"}
+    # `from . import b` is b, not the package; a parenthesized list over two lines counts whole
+    assert got == {"models.b", "models.sub.e", "models.c", "models.d"}
+    (pkg / "a.py").write_text("from . import b\ndef f():\n    from . import d\n")
+    assert numba_cache.imported_modules(pkg / "a.py") == {"models.b"}  # a function-local import does not count
 
 
 def _run(copy, code, env):
@@ -79,3 +82,71 @@ def test_editing_a_law_recompiles_the_function_that_inlines_it(tmp_path):
     edited = _run(copy, code, env_debug)
     assert "data loaded" not in edited
     assert abs(_value(edited) - 2.0 * first) < 1e-15
+
+
+def test_changing_the_jit_options_where_a_function_is_wrapped_recompiles_it(tmp_path):
+    """compiled.py wraps running_resistance of contact.py: its stamp must cover compiled.py too."""
+    copy = tmp_path / "pkg"
+    for pkg in ("models", "electric"):
+        shutil.copytree(ROOT / pkg, copy / pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env["PYTHONPATH"] = str(copy)
+    # v_min = 0: V / v_min divides by zero, which numba's default (Python) error model raises
+    code = ("from models.compiled import resistance\n"
+            "try:\n    print('mu =', resistance(1.0, 1.0, 1.0, 1.0, 0.0))\n"
+            "except ZeroDivisionError:\n    print('mu = nan')\n")
+    assert _run(copy, code, env).strip().endswith("nan")
+    compiled = copy / "models" / "compiled.py"
+    text = compiled.read_text()
+    line = "resistance = njit(cache=True)(running_resistance)"
+    assert text.count(line) == 1
+    compiled.write_text(text.replace(line, 'resistance = njit(cache=True, error_model="numpy")(running_resistance)'))
+    # the numpy error model: V / 0 = inf, saturated to 1: a + b·V + c·V·|V| = 3
+    assert _value(_run(copy, code, env)) == 3.0
+
+
+def _ast_imports(path):
+    """The package modules ``path`` imports at module level, read by Python's parser (the reference for the
+    regular expression of numba_cache), including imports in top-level if/try/with blocks."""
+    import ast
+    name = numba_cache._module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+
+    def visit(body):
+        for node in body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                continue
+            if isinstance(node, ast.Import):
+                for alias in node.names:
+                    found.add(alias.name)
+            elif isinstance(node, ast.ImportFrom):
+                stem = node.module or ""
+                if node.level:
+                    base = package.split(".")[:len(package.split(".")) - (node.level - 1)]
+                    stem = ".".join(base + ([node.module] if node.module else []))
+                subs = [f"{stem}.{a.name}" for a in node.names]
+                modules = [m for m in subs if numba_cache._module_file(m) is not None]
+                found.update(modules if len(modules) == len(subs) else [stem] + modules)
+            for field in ("body", "orelse", "finalbody", "handlers"):
+                inner = getattr(node, field, None)
+                if isinstance(inner, list):
+                    visit(inner)
+
+    visit(ast.parse(path.read_text(encoding="utf-8")).body)
+    out = set()
+    for candidate in found:
+        while candidate and numba_cache._module_file(candidate) is None:
+            candidate = candidate.rpartition(".")[0]
+        if candidate:
+            out.add(candidate)
+    out.discard(name)
+    return out
+
+
+def test_the_import_reading_agrees_with_pythons_parser_on_every_package_file():
+    files = [p for pkg in ("models", "electric") for p in sorted((ROOT / pkg).rglob("*.py"))]
+    assert len(files) > 30
+    for path in files:
+        path = path.resolve()
+        assert numba_cache.imported_modules(path) == _ast_imports(path), path
