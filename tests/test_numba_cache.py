@@ -55,16 +55,23 @@ def _run(copy, code, env):
     return out.stdout
 
 
-def _value(stdout):
-    return float(next(line for line in stdout.splitlines() if line.startswith("mu = "))[5:])
-
-
-def test_editing_a_law_recompiles_the_function_that_inlines_it(tmp_path):
+def _package_copy(tmp_path):
+    """A copy of the package without its caches, and an environment whose Python imports it (numba's own
+    settings dropped)."""
     copy = tmp_path / "pkg"
     for pkg in ("models", "electric"):
         shutil.copytree(ROOT / pkg, copy / pkg, ignore=shutil.ignore_patterns("__pycache__"))
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     env["PYTHONPATH"] = str(copy)
+    return copy, env
+
+
+def _value(stdout):
+    return float(next(line for line in stdout.splitlines() if line.startswith("mu = "))[5:])
+
+
+def test_editing_a_law_recompiles_the_function_that_inlines_it(tmp_path):
+    copy, env = _package_copy(tmp_path)
     code = (f"import models\nassert models.__file__.startswith({str(copy)!r}), models.__file__\n"
             "from models.compiled import mu\n"
             "print('mu =', repr(mu(0, 0.05, 0.0, (0.0, 1.0, 0.0, 1.0, 0.0, 0.0))))\n")
@@ -86,11 +93,7 @@ def test_editing_a_law_recompiles_the_function_that_inlines_it(tmp_path):
 
 def test_changing_the_jit_options_where_a_function_is_wrapped_recompiles_it(tmp_path):
     """compiled.py wraps running_resistance of contact.py: its stamp must cover compiled.py too."""
-    copy = tmp_path / "pkg"
-    for pkg in ("models", "electric"):
-        shutil.copytree(ROOT / pkg, copy / pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
-    env["PYTHONPATH"] = str(copy)
+    copy, env = _package_copy(tmp_path)
     # v_min = 0: V / v_min divides by zero, which numba's default (Python) error model raises
     code = ("from models.compiled import resistance\n"
             "try:\n    print('mu =', resistance(1.0, 1.0, 1.0, 1.0, 0.0))\n"

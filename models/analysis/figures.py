@@ -25,6 +25,16 @@ def _patches(ax, ts, params):
             ax.axvspan(ts.t[on][0], ts.t[on][-1], color="C7", alpha=0.15, lw=0, label=label if i == 0 else None)
 
 
+def _finish(plt, fig, ax, ts, params, title, path):
+    """The patches of ``ts`` and a legend on every panel, the title; the figure saved to ``path`` and closed."""
+    for a in ax:
+        _patches(a, ts, params)
+        a.legend(loc="upper right")
+    fig.suptitle(title)
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def overview(ts, path, title, params=None):
     """Five panels over time: rim and vehicle speeds, creep, torques (motor, reference, axle halves, creep),
     the stator current magnitude ‖i_s‖, the wheel-to-wheel twist."""
@@ -51,12 +61,7 @@ def overview(ts, path, title, params=None):
     ax[4].plot(t, 1e3 * ts["twist"], lw=0.5, label="φ3 − φ4")
     ax[4].set_ylabel("twist [mrad]")
     ax[4].set_xlabel("time t [s]")
-    for a in ax:
-        _patches(a, ts, params)
-        a.legend(loc="upper right")
-    fig.suptitle(title)
-    fig.savefig(path)
-    plt.close(fig)
+    _finish(plt, fig, ax, ts, params, title, path)
 
 
 def compare(runs, path, title, params=None):
@@ -76,10 +81,4 @@ def compare(runs, path, title, params=None):
     ax[2].set_ylabel("motor torque [kNm]")
     ax[3].set_ylabel("stator current ‖i_s‖ [A]")
     ax[3].set_xlabel("time t [s]")
-    first = next(iter(runs.values()))
-    for a in ax:
-        _patches(a, first, params)
-        a.legend(loc="upper right")
-    fig.suptitle(title)
-    fig.savefig(path)
-    plt.close(fig)
+    _finish(plt, fig, ax, next(iter(runs.values())), params, title, path)
