@@ -40,7 +40,12 @@ def _module_file(name: str) -> Path | None:
     """The source file of package module ``name`` (``models.contact``), or None if it is not one."""
     if name.split(".")[0] not in PACKAGES:
         return None
-    base = ROOT.joinpath(*name.split("."))
+    return _module_file_in(ROOT, name)
+
+
+@functools.lru_cache(maxsize=None)
+def _module_file_in(root: Path, name: str) -> Path | None:
+    base = root.joinpath(*name.split("."))
     if (base / "__init__.py").is_file():
         return base / "__init__.py"
     path = base.with_suffix(".py")
@@ -53,7 +58,7 @@ def _module_name(path: Path) -> str:
 
 
 def imported_modules(path: Path) -> set[str]:
-    """The package modules the source file ``path`` imports anywhere in its text."""
+    """The package modules the source file ``path`` imports at its top level."""
     name = _module_name(path)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
@@ -146,8 +151,8 @@ class PackageSourceLocator(caching._CacheLocator):
         try:
             # the file that applies the decorator counts too: compiled.py wraps functions of contact.py, motor.py
             # and foc.py, and a change of its jit options there must recompile them
+            # (reading them for their imports also proves them readable for the stamp)
             files = tuple(sorted(set(source_files(path)) | set(source_files(_decorating_file(path)))))
-            source_stamp(files)
         except (OSError, UnicodeDecodeError, ValueError):  # an unreadable module: numba's own locators decide
             return None
         for locator_class in cls.numba_locators:
@@ -161,15 +166,23 @@ def _decorating_file(defining: Path) -> Path:
     """The package file whose code is applying ``njit`` now (the nearest package frame outside this module and
     numba), or ``defining`` if there is none."""
     frame = sys._getframe(1)
-    here = Path(__file__).resolve()
     while frame is not None:
-        name = frame.f_code.co_filename
-        if name.endswith(".py") and not name.startswith("<"):
-            path = Path(name).resolve()
-            if path != here and path.is_relative_to(ROOT) and _module_file(_module_name(path)) == path:
-                return path
+        path = _package_file(frame.f_code.co_filename)
+        if path is not None:
+            return path
         frame = frame.f_back
     return defining
+
+
+@functools.lru_cache(maxsize=None)
+def _package_file(filename: str) -> Path | None:
+    """The resolved path of ``filename`` if it is a package module other than this one, else None."""
+    if not filename.endswith(".py"):
+        return None
+    path = Path(filename).resolve()
+    if path == Path(__file__).resolve() or not path.is_relative_to(ROOT):
+        return None
+    return path if _module_file(_module_name(path)) == path else None
 
 
 def install():
