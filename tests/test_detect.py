@@ -1,4 +1,4 @@
-"""The vibration detector (models/analysis/detect.py) against expectations that do not come from it:
+"""The vibration detector (models/analysis/detect/) against expectations that do not come from it:
 synthetic signals of known frequency, growth and onset; simulated drives whose axle mode
 ``models.analysis.stability`` predicts; stable drives that must not raise an alarm; bad files.
 
