@@ -64,7 +64,6 @@ class Settings:
 
     fs: float                 # sample rate [Hz]
     t0: float                 # the record's start [s]
-    n_samples: int            # the record's length [samples]
     band: tuple               # (lo, hi) [Hz]
     window_s: float           # STFT window [s]
     zero_pad: int             # FFT length / window length
@@ -104,7 +103,7 @@ class Settings:
                               f"4 analysis windows of {window_s:g} s ({4 * window_s:g} s) and 16 samples per window")
         hop = max(1, int(round(hop_fraction * n_win)))
         resolution = fs / n_win
-        return cls(fs=fs, t0=float(t[0]), n_samples=t.size, band=(lo, hi), window_s=window_s,
+        return cls(fs=fs, t0=float(t[0]), band=(lo, hi), window_s=window_s,
                    zero_pad=int(zero_pad), n_win=n_win, hop=hop, nfft=int(zero_pad) * n_win,
                    resolution_Hz=resolution, df=fs / (int(zero_pad) * n_win),
                    guard_Hz=2.0 * resolution if guard_Hz is None else float(guard_Hz),
@@ -117,7 +116,7 @@ class Settings:
 def detect(t, i_alpha, i_beta, omega=None, band=(20.0, 400.0), *, window_s=0.25, hop_fraction=0.125,
            zero_pad=4, threshold_dB=12.0, fit_threshold_dB=6.0, present_threshold=0.5,
            exclude_supply_harmonics=True, guard_Hz=None, min_floor=1e-7, channels=None, source="signals") -> Detection:
-    """Detect a self-excited vibration line in the band ``band`` [Hz] (method: the package's docstring).
+    """Detect a self-excited vibration line in the band ``band`` [Hz] (method: the rooms' docstrings, docs/detect.md).
 
     ``t`` [s] uniform, ``i_alpha``, ``i_beta`` [A] (any scale), ``omega`` [rad/s] optional rotor speed.
     Returns the channel with the highest confidence; ``Detection.channels`` holds each channel's result.
