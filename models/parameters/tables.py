@@ -1,0 +1,77 @@
+"""Sections from tables: ``{section: {key: value}}`` → the section objects, with the unknown key named
+with its nearest valid one, and the layering of one table over another (file, ``--set``, ``replace``)."""
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import functools
+
+from electric.fieldspec import check_type, field_rules
+
+from .errors import ConfigError, ConfigTypeError, unknown
+from .sections import SECTIONS
+
+
+@functools.lru_cache(maxsize=None)
+def section_keys(cls) -> tuple:
+    """The keys a config may set in section ``cls``: its init fields, less those derived from others."""
+    derived = getattr(cls, "DERIVED", ())
+    return tuple(f.name for f in dataclasses.fields(cls) if f.init and f.name not in derived)
+
+
+@functools.lru_cache(maxsize=None)
+def _rules_by_key(cls) -> dict:
+    return {rule.name: rule for rule in field_rules(cls)}
+
+
+def layered(section: str, base: dict, layer: dict) -> dict:
+    """The table ``base`` of ``[section]`` with ``layer`` on top (a file over the defaults, ``--set``
+    over a file, :meth:`DriveParameters.replace` over the parameters).
+
+    The one rule of the vehicle speed: track.V and track.s0 are one quantity (V = r̄·χ·ω_e/p / (1 + s0)),
+    so a layer that gives one of them alone replaces the other, and a speed V with no s0 under it leaves
+    s0 unset (its default applies only without V). A layer that gives both keeps both, which the track
+    refuses."""
+    out = dict(base)
+    if section == "track":
+        if ("V" in layer) != ("s0" in layer):
+            out.pop("s0" if "V" in layer else "V", None)
+        out.update(layer)
+        if out.get("V") is not None:
+            out.setdefault("s0", None)
+        return out
+    out.update(layer)
+    return out
+
+
+def build_sections(data: dict) -> dict:
+    """The checked section objects of ``{section: {key: value}}`` (the sections given only)."""
+    sections = {}
+    for name, values in data.items():
+        if name not in SECTIONS:
+            raise ConfigError(unknown("section", f"[{name}]", [f"[{s}]" for s in SECTIONS]))
+        cls = SECTIONS[name]
+        if not isinstance(values, dict):
+            raise ConfigError(f"[{name}] must be a table of keys, got {values!r}")
+        allowed = section_keys(cls)
+        for key in values:
+            if key not in allowed:
+                near = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+                hint = f" did you mean {name}.{near[0]}?" if near else ""
+                raise ConfigError(f"unknown key {name}.{key} = {values[key]!r};{hint} "
+                                  f"allowed in [{name}]: {', '.join(allowed)}")
+        values = layered(name, {}, values)
+        rules = _rules_by_key(cls)
+        for key, value in values.items():  # before building: the electric classes raise plain TypeErrors
+            check_type(name, rules[key], value, ConfigTypeError)
+        if isinstance(values.get("patches"), (list, tuple)):
+            values["patches"] = tuple(dict(pt) if isinstance(pt, dict) else pt for pt in values["patches"])
+        try:
+            sections[name] = cls(**values)
+        except ConfigError:
+            raise
+        except ValueError as exc:  # the electric classes check themselves with ValueError
+            raise ConfigError(str(exc)) from None
+        except TypeError as exc:
+            raise ConfigError(f"[{name}]: {exc}") from None
+    return sections
