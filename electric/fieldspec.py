@@ -102,14 +102,56 @@ class _FieldRule:
     default: object
     type_rule: tuple | None
     spec: Spec | None
+    accepts: object  # value -> True if it passes every check (the fast path; the messages come from the checks)
+
+
+_FAST_NUMBERS = (float, int)
+
+
+def _accepts(type_rule, spec):
+    """A quick yes of :func:`check_type` and :func:`check_value` together, made once per field: a
+    stability map builds thousands of parameter sets. It may say no where they would pass (they then
+    run, and pass), never yes where they would refuse."""
+    is_type, _, optional = type_rule if type_rule is not None else (None, None, True)
+    numeric = is_type is _is_number
+    choices = spec.choices if spec is not None else ()
+    bounded = spec is not None and not choices
+    lo = hi = None
+    if bounded:
+        lo = _bound(spec.gt if spec.gt is not None else spec.ge)[0]
+        hi = _bound(spec.lt if spec.lt is not None else spec.le)[0]
+        bounded = lo is not None or hi is not None or spec.finite
+    lo_open = spec is not None and spec.gt is not None
+    hi_open = spec is not None and spec.lt is not None
+
+    def accepts(v):
+        if v is None:
+            return optional
+        if is_type is not None and not (numeric and v.__class__ in _FAST_NUMBERS) and not is_type(v):
+            return False
+        if choices:
+            return v in choices
+        if not bounded or not (v.__class__ in _FAST_NUMBERS or _is_number(v)):
+            return True
+        if not -math.inf < v < math.inf:
+            return False  # NaN and ±inf: the checks say whether and why
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            return False
+        return hi is None or (v < hi if hi_open else v <= hi)
+
+    return accepts
 
 
 @functools.lru_cache(maxsize=None)  # per class: a stability map builds thousands of parameter sets
 def field_rules(cls) -> tuple:
     """The checks of the init fields of ``cls``, read once from its fields and resolved annotations."""
     hints = typing.get_type_hints(cls)
-    return tuple(_FieldRule(f.name, f.default, _type_rule(hints.get(f.name)), spec_of(f))
-                 for f in dataclasses.fields(cls) if f.init)
+    rules = []
+    for f in dataclasses.fields(cls):
+        if f.init:
+            type_rule, spec = _type_rule(hints.get(f.name)), spec_of(f)
+            rules.append(_FieldRule(f.name, f.default, type_rule, spec, _accepts(type_rule, spec)))
+    return tuple(rules)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -178,6 +220,11 @@ def check_fields(section, obj, value_error=ValueError, type_error=TypeError):
     annotation and its :class:`Spec`: all types first, then the bounds and choices."""
     rules = field_rules(type(obj))
     values = obj.__dict__
+    for rule in rules:
+        if not rule.accepts(values[rule.name]):
+            break
+    else:
+        return
     for rule in rules:
         check_type(section, rule, values[rule.name], type_error)
     for rule in rules:

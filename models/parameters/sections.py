@@ -7,7 +7,7 @@ docstring's table is made from the same declarations, and a section checks itsel
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, dataclass_transform
 
 from electric import InductionMotor, SupplyFOC, TractionControl
 from electric.fieldspec import documented, param
@@ -21,6 +21,12 @@ INITIAL_STATES = ("synchronous", "operating-point", "rolling")
 SUPPLY_KINDS = ("line", "foc")
 
 
+@dataclass_transform(frozen_default=True, field_specifiers=(param,))
+def section(cls):
+    """A parameter section: a frozen dataclass whose docstring ends with its fields' table."""
+    return documented(dataclass(frozen=True)(cls))
+
+
 class _Section:
     """Mixin of the parameter sections: a section checks its fields and rules when it is built, before
     the checks of an electric class it extends."""
@@ -32,8 +38,7 @@ class _Section:
             parent()
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Drivetrain(_Section):
     """Mechanical drivetrain, Eq. (1) and Fig. 1."""
 
@@ -52,8 +57,7 @@ class Drivetrain(_Section):
     chi: float = param(0.16, "–", "gear ratio, gear angle = chi · pinion angle, paper Table 2 (text: 1:6)", gt=0)
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Wheelset(_Section):
     """Wheelset, Eq. (2)–(3), per wheel (the paper writes μ_i(s_i) and m_i: each wheel has its own).
 
@@ -76,8 +80,7 @@ class Wheelset(_Section):
         "~1000 kN × 0.1 m for a 0.2 m seat. Set it from the wheelset's press-fit record", gt=0)
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Track(_Section):
     """Track, contact and vehicle speed (the contact model: ``models.contact``, ``docs/contact.md``).
 
@@ -120,8 +123,7 @@ class Track(_Section):
         allowed="tables")
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Vehicle(_Section):
     """The vehicle the drive pulls: m_v·dV/dt = Σ T_i/r_i − (a + b·V + c·V²) (Davis form).
 
@@ -136,8 +138,7 @@ class Vehicle(_Section):
     resistance_c: float = param(0.0, "N·s²/m²", "term proportional to V² (aerodynamic drag)", ge=0)
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Simulation(_Section):
     """Time integration."""
 
@@ -147,8 +148,7 @@ class Simulation(_Section):
     solver: str = param("reference", "–", "the solver", choices=SOLVERS)
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Initial(_Section):
     """Initial state (issue 2): all angles 0 except φ3 = +twist0/2, φ4 = −twist0/2; rotor and pinion
     at synchronous speed ω_e/p; wheels at χ·ω_e/p; all currents 0."""
@@ -165,8 +165,7 @@ class Initial(_Section):
         "creep; a start from standstill has everything at rest)", choices=INITIAL_STATES)
 
 
-@documented
-@dataclass(frozen=True)
+@section
 class Supply(_Section, SupplyFOC):
     """The motor's supply (``[supply]``): ``kind = "line"`` is Eq. (5) as printed, a fixed-amplitude,
     fixed-frequency sinusoid direct on line (the paper; the default). ``kind = "foc"`` is an inverter
@@ -179,7 +178,7 @@ class Supply(_Section, SupplyFOC):
                       choices=SUPPLY_KINDS)
 
 
-@dataclass(frozen=True)
+@section
 class Control(_Section, TractionControl):
     """Traction control above the FOC (``[control]``, used with ``supply.kind = "foc"``): a torque
     demand with a ramp, an optional speed controller, anti-slip. The parameters (units, defaults,

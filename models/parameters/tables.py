@@ -63,7 +63,8 @@ def build_sections(data: dict) -> dict:
         values = layered(name, {}, values)
         rules = _rules_by_key(cls)
         for key, value in values.items():  # before building: the electric classes raise plain TypeErrors
-            check_type(name, rules[key], value, ConfigTypeError)
+            if not rules[key].accepts(value):
+                check_type(name, rules[key], value, ConfigTypeError)
         if isinstance(values.get("patches"), (list, tuple)):
             values["patches"] = tuple(dict(pt) if isinstance(pt, dict) else pt for pt in values["patches"])
         try:
