@@ -115,7 +115,7 @@ def _accepts(type_rule, spec):
     is_type, _, optional = type_rule if type_rule is not None else (None, None, True)
     numeric = is_type is _is_number
     choices = spec.choices if spec is not None else ()
-    bounded = spec is not None and not choices
+    bounded = spec is not None and not choices and numeric
     lo = hi = None
     if bounded:
         lo = _bound(spec.gt if spec.gt is not None else spec.ge)[0]
@@ -157,13 +157,23 @@ def field_rules(cls) -> tuple:
 # ----------------------------------------------------------------------------------------------
 # The check
 # ----------------------------------------------------------------------------------------------
+def _refuse_choice(section, rule, value, error):
+    near = difflib.get_close_matches(value, [str(c) for c in rule.spec.choices], n=1, cutoff=0.5) \
+        if isinstance(value, str) else ()
+    hint = f"did you mean {near[0]!r}? " if near else ""
+    raise error(f"{section}.{rule.name} = {value!r}: {hint}allowed: {', '.join(map(repr, rule.spec.choices))}")
+
+
 def check_type(section, rule: _FieldRule, value, type_error=TypeError):
-    """Refuse ``value`` of field ``rule`` of ``[section]`` if its type is not the annotation's."""
+    """Refuse ``value`` of field ``rule`` of ``[section]`` if its type is not the annotation's (for a
+    field with choices, naming them)."""
     if rule.type_rule is None:
         return
     ok, what, optional = rule.type_rule
     if ok(value) or (optional and value is None):
         return
+    if rule.spec is not None and rule.spec.choices:
+        _refuse_choice(section, rule, value, type_error)
     default = rule.default if rule.default is not dataclasses.MISSING else None
     if value is None:
         raise type_error(f"{section}.{rule.name} is missing (given as none): must be {what}"
@@ -183,15 +193,13 @@ def check_value(section, rule: _FieldRule, value, value_error=ValueError):
     spec = rule.spec
     if spec is None or value is None:
         return
-    where = f"{section}.{rule.name} = {value!r}"
     if spec.choices:
         if value not in spec.choices:
-            near = difflib.get_close_matches(str(value), [str(c) for c in spec.choices], n=1, cutoff=0.5)
-            hint = f"did you mean {near[0]!r}? " if near else ""
-            raise value_error(f"{where}: {hint}allowed: {', '.join(map(repr, spec.choices))}")
+            _refuse_choice(section, rule, value, value_error)
         return
-    if not _is_number(value):
-        return
+    if rule.type_rule is None or rule.type_rule[0] is not _is_number:
+        return  # bounds are for numbers: a field of another type is checked by the class's rules
+    where = f"{section}.{rule.name} = {value!r}"
     unit = f" {spec.unit}" if spec.unit not in ("", "–") else ""
     tail = f" (or left out, to take {section}.{spec.fallback})" if spec.fallback else ""
 
@@ -203,12 +211,11 @@ def check_value(section, rule: _FieldRule, value, value_error=ValueError):
 
     lower = ((">", spec.gt) if spec.gt is not None else (">=", spec.ge) if spec.ge is not None else None)
     if not math.isfinite(value):
-        if not spec.finite and math.isnan(value):
+        if not spec.finite:
             return  # the class's own rule refuses it, with its reason
-        if spec.finite:
-            if lower:
-                refuse(*lower)
-            raise value_error(f"{where}: must be a finite number" + (f" [{spec.unit}]" if unit else "") + tail)
+        if lower:
+            refuse(*lower)
+        raise value_error(f"{where}: must be a finite number" + (f" [{spec.unit}]" if unit else "") + tail)
     for op, bound, fails in ((">", spec.gt, lambda v, b: not v > b), (">=", spec.ge, lambda v, b: not v >= b),
                              ("<", spec.lt, lambda v, b: not v < b), ("<=", spec.le, lambda v, b: not v <= b)):
         if bound is not None and fails(value, _bound(bound)[0]):
