@@ -251,8 +251,10 @@ def default_text(value):
     if isinstance(value, str):
         return f'"{value}"'
     if isinstance(value, float):
-        mantissa, e, exponent = f"{value:g}".partition("e")
-        return mantissa + (f"e{int(exponent)}" if e else "")
+        plain = repr(value).removesuffix(".0")
+        mantissa, exponent = f"{value:.15e}".split("e")
+        short = f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
+        return plain if "e" not in plain and len(plain) <= len(short) else short
     if isinstance(value, (tuple, list)) and not value:
         return "[]"
     return repr(value)
@@ -288,13 +290,14 @@ def table(cls, width=TABLE_WIDTH) -> str:
     if not rows:
         return ""
     header = ("name", "unit", "default", "allowed", "description and source")
-    caps = (30, 10, 14, 16)
-    widths = [max(len(header[i]), min(caps[i], max(len(r[i]) for r in rows))) for i in range(4)]
+    caps = (30, 10, 14, 18)
+    widths = [max(len(header[i]), min(caps[i], max(len(r[i]) for r in rows)),
+                  max(len(word) for r in rows for word in r[i].split() or [""])) for i in range(4)]
     widths.append(max(30, width - sum(widths) - 2 * 4))
     rule = "  ".join("=" * w for w in widths)
     lines = [rule, "  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip(), rule]
     for row in rows:
-        cells = [textwrap.wrap(text, w, break_on_hyphens=False) or [""] for text, w in zip(row, widths)]
+        cells = [textwrap.wrap(text, w, break_on_hyphens=False, break_long_words=False) or [""] for text, w in zip(row, widths)]
         for k in range(max(map(len, cells))):
             lines.append("  ".join((c[k] if k < len(c) else "").ljust(w) for c, w in zip(cells, widths)).rstrip())
     lines.append(rule)

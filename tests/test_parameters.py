@@ -1,8 +1,13 @@
 """Every bad input is refused with a message naming the key, the value and what is allowed."""
+import dataclasses
+import pydoc
+from dataclasses import dataclass
+
 import pytest
 
+from electric.fieldspec import check_fields, param, spec_of, table
 from models import ConfigError, DriveParameters, from_dict, loads_config
-from models.parameters import load_config
+from models.parameters import SECTIONS, Drivetrain, Initial, Simulation, Track, Wheelset, load_config
 
 
 def refuse(data, *words):
@@ -114,3 +119,80 @@ def test_unreadable_config_file(tmp_path):
     bad.write_text("[motor\nRs = 1")
     with pytest.raises(ConfigError, match="not valid TOML"):
         load_config(bad)
+
+
+# -- the declarations next to each field --------------------------------------------------------------
+def _own_fields(cls):
+    """The fields a section of models.parameters declares itself (not those of an electric class)."""
+    inherited = {f.name for base in cls.__mro__[1:] if dataclasses.is_dataclass(base) for f in dataclasses.fields(base)}
+    return [f for f in dataclasses.fields(cls) if f.init and f.name not in inherited]
+
+
+def test_every_parameter_of_the_sections_declares_its_unit_and_source_and_help_shows_them():
+    for name, cls in SECTIONS.items():
+        if cls.__module__.startswith("electric"):
+            continue
+        for f in _own_fields(cls):
+            spec = spec_of(f)
+            assert spec is not None and spec.unit and len(spec.doc) > 10, f"{name}.{f.name}"
+            assert f.name in cls.__doc__ and spec.unit in cls.__doc__, f"{name}.{f.name} not in the table"
+    text = pydoc.render_doc(Drivetrain, renderer=pydoc.plaintext)
+    for words in ("k1", "Nm/rad", "3e6", "disc clutch stiffness, paper Sec. 3", "> 0", "c1", ">= 0"):
+        assert words in text
+
+
+def test_a_declared_bound_is_checked_when_the_section_is_built():
+    with pytest.raises(ConfigError, match=r"drivetrain\.k2 = -1\.0: must be a finite number > 0"):
+        Drivetrain(k2=-1.0)
+    with pytest.raises(ConfigError, match=r"wheelset\.r_l = 0\.0: must be a finite number > 0 \(or left out, to "
+                                          r"take wheelset\.r\)"):
+        Wheelset(r_l=0.0)
+    with pytest.raises(ConfigError, match=r"track\.s0 = 20\.0: a nominal creep above 10 .* allowed: -1 < s0 <= 10"):
+        Track(s0=20.0)
+    with pytest.raises(ConfigError, match=r"initial\.state = 'rollin': did you mean 'rolling'\? allowed: "):
+        Initial(state="rollin")
+    with pytest.raises(ConfigError, match=r"simulation\.h = 0\.5 >= simulation\.t_end = 0\.5"):
+        Simulation(h=0.5, t_end=0.5, output_dt=0.5)
+
+
+def test_the_field_declarations_serve_any_dataclass():
+    """The mechanism is electric/'s (layer 0): a class there declares its parameters the same way."""
+    @dataclass(frozen=True)
+    class Brake:
+        torque: float = param(1e3, "Nm", "holding torque, assumed", ge=0, le=(1e5, "above any brake's rating"))
+        kind: str = param("disc", "–", "the brake", choices=("disc", "drum"))
+
+        def __post_init__(self):
+            check_fields("brake", self)
+
+    with pytest.raises(ValueError, match=r"brake\.torque = 1000000\.0 Nm: above any brake's rating"):
+        Brake(torque=1e6)
+    with pytest.raises(TypeError, match=r"brake\.torque = '1' \(str\): must be a number"):
+        Brake(torque="1")
+    with pytest.raises(ValueError, match=r"brake\.kind = 'dsic': did you mean 'disc'\? allowed: 'disc', 'drum'"):
+        Brake(kind="dsic")
+    assert "holding torque" in table(Brake) and "[0, 100000]" in table(Brake)
+
+
+@pytest.mark.parametrize("build, V, s0", [
+    (lambda: from_dict({"track": {"V": 6.0}}), 6.0, None),
+    (lambda: from_dict({"track": {"V": None}}), None, 0.2),
+    (lambda: DriveParameters().replace(track={"V": 6.0}), 6.0, None),
+    (lambda: DriveParameters().replace(track={"V": 6.0}).replace(track={"s0": 0.3}), None, 0.3),
+    (lambda: loads_config("[track]\nV = 5.0\n", ["track.s0=0.3"]), None, 0.3),
+    (lambda: loads_config("[track]\ns0 = 0.3\n", ["track.V=6.5"]), 6.5, None),
+])
+def test_a_speed_given_one_way_replaces_the_other_in_every_layer(build, V, s0):
+    p = build()
+    assert (p.track.V, p.track.s0) == (V, s0)
+
+
+@pytest.mark.parametrize("build", [
+    lambda: from_dict({"track": {"V": 6.0, "s0": 0.3}}),
+    lambda: DriveParameters().replace(track={"V": 6.0, "s0": 0.3}),
+    lambda: loads_config("[track]\nV = 5.0\n", ["track.s0=0.3", "track.V=6.5"]),
+    lambda: Track(V=6.0),  # the default s0 is still there: the layering is the tables'
+])
+def test_both_speeds_in_one_layer_are_refused(build):
+    with pytest.raises(ConfigError, match="given together: give the vehicle speed V .* not both"):
+        build()

@@ -145,7 +145,9 @@ class Simulation(_Section):
     t_end: float = param(1.0, "s", "duration t_k of Eq. (7): assumed, long enough for the limit cycle", gt=0)
     h: float = param(1.0e-4, "s", "fixed step of RK4, the paper's method (MODEL-NOTES, time scales)", gt=0)
     output_dt: float = param(5.0e-4, "s", "time-series sampling; a whole multiple of h", gt=0)
-    solver: str = param("reference", "–", "the solver", choices=SOLVERS)
+    solver: str = param("reference", "–", "\"reference\": the hand-built model, RK4 (``models.reference``); "
+                        "\"exudyn-rk4\" | \"exudyn-implicit\": the Exudyn model with Exudyn's RK4 or its implicit "
+                        "trapezoidal solver (docs/exudyn.md)", choices=SOLVERS)
 
 
 @section
