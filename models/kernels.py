@@ -1,10 +1,25 @@
-"""The reference model's compiled kernels: the right-hand side of the 16 states and the fixed-step RK4,
-line-fed (:func:`rk4_run`) and inverter-fed under field-oriented control (:func:`rk4_run_foc`). The
-equations are in ``models.reference``'s docstring; the matrices are the hand-built ones of
-``models.drivetrain``. Nothing here knows how a run is prepared: the callers pass the initial state."""
+"""The reference model's compiled RK4: one kernel factory for every kind of run.
+
+A kernel advances the state of Eq. (1) (``models.reference``'s docstring), Eq. (5) and the contact
+(``models.contact``) by classical fixed-step RK4, in place, and writes every ``stride``-th state to an output
+array. :func:`kernel` makes one for a :class:`Combination`, the run's compile-time constants:
+
+- the adhesion law kind under each wheel (only that law is compiled in), or with patches the law table;
+- creep-force relaxation and the vehicle mass (the features' code is left out when off);
+- the supply: the line (Eq. 5) or the inverter under field-oriented control (``electric.foc``);
+- one drive (the 16 ``models.timeseries.STATES`` + ∫p_el dt) or several on one vehicle
+  (:func:`vehicle_kernel`, ``models.vehicle_reference``: each drive's block of :data:`DRIVE_BLOCK`, then x, V).
+
+The stage loop and the step are written once, in :func:`_make_kernel`; the right-hand side of one drive
+once, in :func:`_drive_rhs`, Eq. (1) in the named constants of ``models.drivetrain.DrivetrainConstants``
+(the structural zeros of K and C never appear). A batch of variants is this kernel called once per variant
+(``models.reference.simulate_batch``). Every kernel is cached on disk under the package's source stamp
+(``models.numba_cache``); the functions it calls are compiled into it.
+"""
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -16,69 +31,238 @@ from .compiled import (didt as _didt, foc as _foc, law_at as _law_at, law_creep_
                        power as _power, pwm as _pwm, resistance as _resistance, speed_reg as _speed_reg,
                        supply as _supply, torque as _torque, traction as _traction,
                        wheel_creep_torque as _wheel_creep_torque)
-from .contact import ContactScalars, contact_scalars, contact_tables, law_coefficients
-from .drivetrain import matrices
+from .contact import ContactScalars, ContactTables, contact_scalars, contact_tables, law_coefficients
+from .drivetrain import DrivetrainConstants, drivetrain_constants
 from .results import ANGLE_LIMIT, CURRENT_LIMIT, OMEGA_LIMIT, SPEED_LIMIT, TORQUE_LIMIT
 from .timeseries import STATES
 
-numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
-
 N_STATES = len(STATES)  # 16; y[N_STATES] is the energy accumulator
-N_Y = N_STATES + 1  # the length of the kernels' state vector, a compile-time constant in the specialised kernels
+N_Y = N_STATES + 1  # the length of a one-drive kernel's state vector
+
+#: Columns of a one-drive FOC kernel's output beyond the 16 states: the applied (commanded) stator voltage
+#: and the torque reference after anti-slip and the current limit.
+N_OUT = N_STATES + 3
+
+#: Entries per drive in the vehicle kernel's state: φ1..φ4, φ̇1..φ̇4, four currents, T_l, T_r, ∫p_el dt.
+DRIVE_BLOCK = 15
 
 
-# -- compiled kernel ----------------------------------------------------------------------------
-@njit(cache=True, inline="always")  # inlined into the RK4 loop: no per-call reference counting of the tables
-def _rhs(u_alpha, u_beta, y, dy, Iinv, K, C, km, ct):
-    """dy/dt of the 16 states plus the energy accumulator, written into ``dy``, for the stator
-    voltage (u_alpha, u_beta) at the stage's time; ``ct`` the ``ContactTables``."""
-    T_motor = _torque(y[8], y[9], y[10], y[11], km)
-    x = y[14]
-    V = y[15]
-    law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-    law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-    Ts_l = _wheel_creep_torque(law_l, ct.r_l, ct.N_l, y[6], V, ct)
-    Ts_r = _wheel_creep_torque(law_r, ct.r_r, ct.N_r, y[7], V, ct)
-    if ct.relaxation_length > 0.0:
+# -- what a kernel takes ---------------------------------------------------------------------------------
+class Combination(NamedTuple):
+    """A one-drive run's compile-time constants: the law kind under each wheel (−1 with patches: the
+    table decides), and whether it has patches, relaxation, a vehicle mass, and FOC."""
+
+    kind_l: int
+    kind_r: int
+    patches: bool
+    relaxation: bool
+    vehicle_mass: bool
+    foc: bool
+
+
+class DrivePlant(NamedTuple):
+    """One drive's constants as its right-hand side takes them."""
+
+    drive: DrivetrainConstants   # Eq. (1)
+    km: MotorConstants           # Eq. (5)
+    ct: ContactTables            # the law table (patches)
+    cs: ContactScalars           # radii, loads, relaxation, vehicle
+    cl: tuple                    # the left wheel's law coefficients (its own law; with patches unused)
+    cr: tuple
+
+
+class FocControl(NamedTuple):
+    """A one-drive FOC run's controller (``models.reference.foc_control``): its constants, its states and
+    outputs (arrays, updated in place), and the held command ``hold`` = (u_alpha, u_beta, T_ref)."""
+
+    n_sub: int           # steps per sample period T_s
+    chi: float           # gear ratio: the wheel speed the traction control sees is χ·ω_motor
+    cp: tuple            # electric.FocConstants
+    fstate: np.ndarray
+    fout: np.ndarray
+    tp: tuple            # electric.TractionConstants
+    tstate: np.ndarray
+    tout: np.ndarray
+    hold: np.ndarray
+    use_pwm: bool
+    u_dc: float
+    f_sw: float
+
+
+class VehiclePlant(NamedTuple):
+    """Several drives on one vehicle (``models.vehicle_reference``)."""
+
+    drives: tuple          # DrivePlant per drive, front first
+    m_v: float             # vehicle mass [kg]
+    res_a: float           # running resistance (``models.contact.running_resistance``)
+    res_b: float
+    res_c: float
+    v_min: float
+    N0: np.ndarray         # (n, 2) static wheel loads [N]
+    transfer: np.ndarray   # (n, 2) per axle ΔQ per unit total force and per unit force of its bogie; (0, 2): none
+    which: np.ndarray      # (n,) the axle's bogie
+    n_bogie: int
+    N_scale: np.ndarray    # (n, 2) the wheel loads over the static ones, updated in place every step
+
+
+class VehicleControl(NamedTuple):
+    """The controllers of a vehicle's drives: the fields of :class:`FocControl`, one row or entry per
+    drive; ``foc[k]`` False: drive k is line-fed and its entries are unused."""
+
+    foc: np.ndarray
+    n_sub: np.ndarray
+    chi: np.ndarray
+    cps: tuple
+    fstates: np.ndarray
+    fouts: np.ndarray
+    tps: tuple
+    tstates: np.ndarray
+    touts: np.ndarray
+    hold: np.ndarray
+    use_pwm: np.ndarray
+    u_dc: np.ndarray
+    f_sw: np.ndarray
+
+
+def drive_plant(params) -> DrivePlant:
+    """The :class:`DrivePlant` of ``params``."""
+    ct = contact_tables(params)
+    patch = ct.seg_start.shape[0] > 0
+    return DrivePlant(drivetrain_constants(params), params.motor.k, ct, contact_scalars(ct),
+                      law_coefficients(ct, 0 if patch else ct.law_l), law_coefficients(ct, 0 if patch else ct.law_r))
+
+
+def combination(params, ct=None) -> Combination:
+    """The kernel :class:`Combination` of ``params`` (``ct`` its ``contact_tables`` if at hand)."""
+    ct = ct if ct is not None else contact_tables(params)
+    patch = ct.seg_start.shape[0] > 0
+    return Combination(-1 if patch else int(ct.kinds[ct.law_l]), -1 if patch else int(ct.kinds[ct.law_r]), patch,
+                       ct.relaxation_length > 0.0, ct.vehicle_mass > 0.0, bool(params.foc))
+
+
+# -- the right-hand side -------------------------------------------------------------------------------
+@njit(inline="always")
+def _creep_torques(y, o, x, V, plant, KL, KR, PATCH):
+    """The law's creep torques r·μ(s, w)·N of the drive whose block starts at ``y[o]``: the law kinds ``KL``,
+    ``KR`` with the plant's coefficients, or with ``PATCH`` the law under each wheel at ``x`` from the table."""
+    ct = plant.ct
+    cs = plant.cs
+    if PATCH:
+        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
+        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
+        return (_wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[o + 6], V, ct),
+                _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[o + 7], V, ct))
+    return (_law_creep_torque(KL, plant.cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min),
+            _law_creep_torque(KR, plant.cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min))
+
+
+@njit(inline="always")  # inlined: the compile-time flags fold away, the constants stay in registers
+def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL, KR, PATCH, RELAX, SCALED):
+    """dy/dt of one drive's 14 states ``y[o:o + 14]`` (φ1..φ4, φ̇1..φ̇4, the currents, T_l, T_r) at the vehicle's
+    position ``x`` and speed ``V``, for the stator voltage (u_alpha, u_beta). With ``SCALED`` the creep torques
+    are scaled by the wheel loads over the static ones (the vehicle's load transfer). Returns the creep torques
+    (T_l, T_r) on the wheels."""
+    Ts_l, Ts_r = _creep_torques(y, o, x, V, plant, KL, KR, PATCH)
+    if SCALED:
+        Ts_l = N_scale_l * Ts_l
+        Ts_r = N_scale_r * Ts_r
+    if RELAX:
         # (L/V̄)·dT/dt + T = r·μ·N: the creep torque lags the creep
-        rate = _speed_reg(V, ct.v_min) / ct.relaxation_length
-        T_l = y[12]
-        T_r = y[13]
-        dy[12] = rate * (Ts_l - T_l)
-        dy[13] = rate * (Ts_r - T_r)
+        rate = _speed_reg(V, plant.cs.v_min) / plant.cs.relaxation_length
+        T_l = y[o + 12]
+        T_r = y[o + 13]
+        dy[o + 12] = rate * (Ts_l - T_l)
+        dy[o + 13] = rate * (Ts_r - T_r)
     else:
         T_l = Ts_l
         T_r = Ts_r
-        dy[12] = 0.0
-        dy[13] = 0.0
-    for i in range(4):
-        f = 0.0
-        for j in range(4):
-            f -= K[i, j] * y[j] + C[i, j] * y[4 + j]
-        if i == 0:
-            f += T_motor
-        elif i == 2:
-            f -= T_l
-        elif i == 3:
-            f -= T_r
-        dy[i] = y[4 + i]
-        dy[4 + i] = Iinv[i] * f
-    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[8], y[9], y[10], y[11], y[4], km)
-    dy[8] = d0
-    dy[9] = d1
-    dy[10] = d2
-    dy[11] = d3
+        dy[o + 12] = 0.0
+        dy[o + 13] = 0.0
+    d = plant.drive
+    phi_rotor, phi_pinion, phi_wheel_l, phi_wheel_r = y[o], y[o + 1], y[o + 2], y[o + 3]  # φ1..φ4
+    om_rotor, om_pinion, om_wheel_l, om_wheel_r = y[o + 4], y[o + 5], y[o + 6], y[o + 7]  # φ̇1..φ̇4
+    # Eq. (1): I·φ̈ = M_drive − M_creep − K·φ − C·φ̇, each row's K·φ + C·φ̇ summed term by term in the order of
+    # the matrix product (the oracle's, tests/oracle_kernels.py), the negative entries of K and C added as
+    # positive ones subtracted: the same numbers bit for bit
+    M = 0.0 - (d.k1 * phi_rotor + d.c1 * om_rotor)  # rotor: the clutch
+    M += d.k1 * phi_pinion + d.c1 * om_pinion
+    M += _torque(y[o + 8], y[o + 9], y[o + 10], y[o + 11], plant.km)  # M_s, Eq. (6)
+    dy[o + 4] = d.inv_I_rotor * M
+    M = 0.0 + (d.k1 * phi_rotor + d.c1 * om_rotor)  # pinion: the clutch and both axle halves through the gear
+    M -= d.k_pinion * phi_pinion + d.c_pinion * om_pinion
+    M += d.chi_k2 * phi_wheel_l + d.chi_c2 * om_wheel_l
+    M += d.chi_k3 * phi_wheel_r + d.chi_c3 * om_wheel_r
+    dy[o + 5] = d.inv_I_pinion * M
+    M = 0.0 + (d.chi_k2 * phi_pinion + d.chi_c2 * om_pinion)  # left wheel: its axle half and the creep
+    M -= d.k2 * phi_wheel_l + d.c2 * om_wheel_l
+    M -= T_l
+    dy[o + 6] = d.inv_I_wheel_l * M
+    M = 0.0 + (d.chi_k3 * phi_pinion + d.chi_c3 * om_pinion)  # right wheel
+    M -= d.k3 * phi_wheel_r + d.c3 * om_wheel_r
+    M -= T_r
+    dy[o + 7] = d.inv_I_wheel_r * M
+    dy[o] = om_rotor
+    dy[o + 1] = om_pinion
+    dy[o + 2] = om_wheel_l
+    dy[o + 3] = om_wheel_r
+    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[o + 8], y[o + 9], y[o + 10], y[o + 11], om_rotor, plant.km)  # Eq. (5)
+    dy[o + 8] = d0
+    dy[o + 9] = d1
+    dy[o + 10] = d2
+    dy[o + 11] = d3
+    return T_l, T_r
+
+
+@njit(inline="always")
+def _rhs(u_alpha, u_beta, y, dy, plant, KL, KR, PATCH, RELAX, VEH):
+    """dy/dt of one drive's 16 states plus the energy accumulator (``y[16]``) into ``dy``; ``VEH``: the
+    vehicle's mass moves V (m_v·dV/dt = T_l/r_l + T_r/r_r − F_res(V)), else V is constant."""
+    V = y[15]
+    T_l, T_r = _drive_rhs(u_alpha, u_beta, y, dy, 0, y[14], V, plant, 1.0, 1.0, KL, KR, PATCH, RELAX, False)
+    cs = plant.cs
     dy[14] = V
-    if ct.vehicle_mass > 0.0:
-        dy[15] = (T_l / ct.r_l + T_r / ct.r_r - _resistance(V, ct.res_a, ct.res_b, ct.res_c, ct.v_min)) / ct.vehicle_mass
+    if VEH:
+        dy[15] = (T_l / cs.r_l + T_r / cs.r_r - _resistance(V, cs.res_a, cs.res_b, cs.res_c, cs.v_min)) / cs.vehicle_mass
     else:
         dy[15] = 0.0
     dy[16] = _power(u_alpha, u_beta, y[8], y[9])
 
 
-@njit(cache=True)
+@njit(inline="always")
+def _rhs_vehicle(volt, stage_time, y, dy, plant):
+    """dy/dt of the drives on one vehicle: drive k's block ``y[15k:15k+15]`` (:data:`DRIVE_BLOCK`, its energy
+    last), then the vehicle's x, V; ``volt[stage_time, k]`` drive k's stator voltage. The laws come from each
+    drive's table, relaxation per drive; m_v·dV/dt = Σ_k (T_l/r_l + T_r/r_r) − F_res(V)."""
+    n = len(plant.drives)
+    x = y[DRIVE_BLOCK * n]
+    V = y[DRIVE_BLOCK * n + 1]
+    F = 0.0
+    for k in range(n):
+        o = DRIVE_BLOCK * k
+        p = plant.drives[k]
+        ua = volt[stage_time, k, 0]
+        ub = volt[stage_time, k, 1]
+        T_l, T_r = _drive_rhs(ua, ub, y, dy, o, x, V, p, plant.N_scale[k, 0], plant.N_scale[k, 1], -1, -1, True,
+                              p.cs.relaxation_length > 0.0, True)
+        dy[o + 14] = _power(ua, ub, y[o + 8], y[o + 9])
+        F += T_l / p.cs.r_l + T_r / p.cs.r_r
+    dy[DRIVE_BLOCK * n] = V
+    dy[DRIVE_BLOCK * n + 1] = (F - _resistance(V, plant.res_a, plant.res_b, plant.res_c, plant.v_min)) / plant.m_v
+
+
+@njit
+def rhs_at(u_alpha, u_beta, y, dy, plant):
+    """:func:`_rhs` with the laws from the table and the features read from ``plant`` at run time (one
+    compiled function for every parameter set: ``models.reference.rhs``, the scipy peers)."""
+    cs = plant.cs
+    _rhs(u_alpha, u_beta, y, dy, plant, -1, -1, True, cs.relaxation_length > 0.0, cs.vehicle_mass > 0.0)
+
+
+# -- the checks, the controllers and the output rows ---------------------------------------------------
+@njit
 def _check(y):
-    """0 if ``y`` is finite and within the physical bounds, else 1 + the index of the first bad state."""
+    """0 if the one-drive state ``y`` is finite and within the physical bounds, else 1 + the index of the
+    first bad state."""
     for i in range(16):
         v = y[i]
         if not math.isfinite(v):
@@ -102,622 +286,167 @@ def _check(y):
     return 0
 
 
-@njit(cache=True)
-def rk4_run(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct):
-    """Advance ``y`` (17 entries, in place) by ``n_steps`` classical RK4 steps of size ``h``.
-
-    Step numbers run from ``step0``; t = t0 + step·h (no accumulated round-off). After every
-    ``stride``-th step the 16 states are written to ``out[row]``, starting at ``row0``. Returns
-    ``(status, steps_done, rows_written)``; status 0 is success, else 1 + index of the state that left
-    the physical range. Nothing is allocated per step.
-    """
-    n = y.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    row = row0
-    half = 0.5 * h
-    for s in range(n_steps):
-        step = step0 + s
-        t = t0 + step * h
-        # the supply voltage at the three distinct stage times, computed once each
-        ua0, ub0 = _supply(t, km)
-        ua1, ub1 = _supply(t + half, km)
-        ua2, ub2 = _supply(t + h, km)
-        _rhs(ua0, ub0, y, k1, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + half * k1[i]
-        _rhs(ua1, ub1, tmp, k2, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + half * k2[i]
-        _rhs(ua1, ub1, tmp, k3, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + h * k3[i]
-        _rhs(ua2, ub2, tmp, k4, Iinv, K, C, km, ct)
-        for i in range(n):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        status = _check(y)
-        if status != 0:
-            return status, s + 1, row - row0
-        if (step + 1) % stride == 0:
-            for i in range(16):
-                out[row, i] = y[i]
-            row += 1
-    return 0, n_steps, row - row0
+@njit
+def _check_finite(y):
+    """0 if ``y`` is finite, else 1 + the index of the first entry that is not."""
+    for i in range(y.shape[0]):
+        if not math.isfinite(y[i]):
+            return i + 1
+    return 0
 
 
-#: Columns of the reference kernel's output beyond the 16 states: the applied (commanded) stator voltage
-#: and the torque reference after anti-slip and the current limit.
-N_OUT = N_STATES + 3
-
-
-@njit(cache=True)
-def rk4_run_foc(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, km, ct, n_sub, chi, cp, fstate, fout,
-                tp, tstate, tout, hold, use_pwm, u_dc, f_sw):
-    """:func:`rk4_run` with the motor inverter-fed under field-oriented control (``electric.foc``).
-
-    Every ``n_sub`` steps (the controller's T_s = n_sub·h) the controller samples the states at the start of
-    the step: traction control (``traction_step``, wheel speed χ·ω_motor and the vehicle speed V), then the
-    current controller (``foc_step``), whose output is the voltage to hold until the next sample (it carries
-    the one-sample computation delay). ``hold`` = (u_alpha, u_beta, T_ref) persists between calls. With
-    ``use_pwm`` the inverter's switched voltage (``pwm_voltage``) is evaluated at each RK4 stage time, else
-    the held command is the stator voltage (an averaged inverter). Output rows hold the 16 states, then
-    ``hold``.
-    """
-    n = y.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    row = row0
-    half = 0.5 * h
-    for s in range(n_steps):
-        step = step0 + s
-        t = t0 + step * h
-        if step % n_sub == 0:
-            _traction(tstate, tp, chi * y[4], y[15], tout)
-            _foc(fstate, cp, y[8], y[9], y[4], tout[0], fout)
-            hold[0] = fout[0]
-            hold[1] = fout[1]
-            hold[2] = fout[2]
-        if use_pwm:
-            ua0, ub0 = _pwm(t, hold[0], hold[1], u_dc, f_sw)
-            ua1, ub1 = _pwm(t + half, hold[0], hold[1], u_dc, f_sw)
-            ua2, ub2 = _pwm(t + h, hold[0], hold[1], u_dc, f_sw)
-        else:
-            ua0 = ua1 = ua2 = hold[0]
-            ub0 = ub1 = ub2 = hold[1]
-        _rhs(ua0, ub0, y, k1, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + half * k1[i]
-        _rhs(ua1, ub1, tmp, k2, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + half * k2[i]
-        _rhs(ua1, ub1, tmp, k3, Iinv, K, C, km, ct)
-        for i in range(n):
-            tmp[i] = y[i] + h * k3[i]
-        _rhs(ua2, ub2, tmp, k4, Iinv, K, C, km, ct)
-        for i in range(n):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        status = _check(y)
-        if status != 0:
-            return status, s + 1, row - row0
-        if (step + 1) % stride == 0:
-            for i in range(16):
-                out[row, i] = y[i]
-            out[row, 16] = hold[0]
-            out[row, 17] = hold[1]
-            out[row, 18] = hold[2]
-            row += 1
-    return 0, n_steps, row - row0
-
-
-def kernel_args(params):
-    """The constant arguments of :func:`rk4_run` / :func:`_rhs` for ``params``."""
-    I, K, C = matrices(params)
-    return (1.0 / np.diag(I), K, C, params.motor.k, contact_tables(params))
-
-
-# -- several drives on one vehicle ----------------------------------------------------------------
-#: Entries per drive in the vehicle kernel's state: φ1..φ4, φ̇1..φ̇4, four currents, T_l, T_r, ∫p_el dt.
-DRIVE_BLOCK = 15
-
-
-@njit(cache=True)
-def _rhs_vehicle(volt, y, dy, Iinv, K, C, kms, cts, N_scale, m_v, res):
-    """dy/dt of ``n`` drives on one vehicle: drive k's block ``y[15k:15k+15]`` (``DRIVE_BLOCK``), then the
-    vehicle's x, V; ``volt[k]`` drive k's stator voltage (u_alpha, u_beta) at the stage's time. Each drive
-    is Eq. (1) with its own hand-built I, K, C; the creep torques of drive k are scaled by its wheel loads
-    ``N_scale[k] = (N_l/N_l0, N_r/N_r0)``; the vehicle is m_v·dV/dt = Σ_k (T_l/r_l + T_r/r_r) − F_res(V)."""
-    n = Iinv.shape[0]
-    x = y[DRIVE_BLOCK * n]
-    V = y[DRIVE_BLOCK * n + 1]
-    F = 0.0
-    for d in range(n):
-        o = DRIVE_BLOCK * d
-        km = kms[d]
-        ct = cts[d]
-        ua = volt[d, 0]
-        ub = volt[d, 1]
-        T_motor = _torque(y[o + 8], y[o + 9], y[o + 10], y[o + 11], km)
-        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-        Ts_l = N_scale[d, 0] * _wheel_creep_torque(law_l, ct.r_l, ct.N_l, y[o + 6], V, ct)
-        Ts_r = N_scale[d, 1] * _wheel_creep_torque(law_r, ct.r_r, ct.N_r, y[o + 7], V, ct)
-        if ct.relaxation_length > 0.0:
-            rate = _speed_reg(V, ct.v_min) / ct.relaxation_length
-            T_l = y[o + 12]
-            T_r = y[o + 13]
-            dy[o + 12] = rate * (Ts_l - T_l)
-            dy[o + 13] = rate * (Ts_r - T_r)
-        else:
-            T_l = Ts_l
-            T_r = Ts_r
-            dy[o + 12] = 0.0
-            dy[o + 13] = 0.0
-        for i in range(4):
-            f = 0.0
-            for j in range(4):
-                f -= K[d, i, j] * y[o + j] + C[d, i, j] * y[o + 4 + j]
-            if i == 0:
-                f += T_motor
-            elif i == 2:
-                f -= T_l
-            elif i == 3:
-                f -= T_r
-            dy[o + i] = y[o + 4 + i]
-            dy[o + 4 + i] = Iinv[d, i] * f
-        d0, d1, d2, d3 = _didt(ua, ub, y[o + 8], y[o + 9], y[o + 10], y[o + 11], y[o + 4], km)
-        dy[o + 8] = d0
-        dy[o + 9] = d1
-        dy[o + 10] = d2
-        dy[o + 11] = d3
-        dy[o + 14] = _power(ua, ub, y[o + 8], y[o + 9])
-        F += T_l / ct.r_l + T_r / ct.r_r
-    dy[DRIVE_BLOCK * n] = V
-    dy[DRIVE_BLOCK * n + 1] = (F - _resistance(V, res[0], res[1], res[2], res[3])) / m_v
-
-
-@njit(cache=True)
-def vehicle_forces(y, kms, cts, N_scale, out):
-    """Each drive's tractive force Σ T_i/r_i [N] at the state ``y`` into ``out``."""
+@njit
+def vehicle_forces(y, plant, out):
+    """Each drive's tractive force Σ T_i/r_i [N] at the vehicle state ``y`` into ``out``."""
     n = out.shape[0]
     x = y[DRIVE_BLOCK * n]
     V = y[DRIVE_BLOCK * n + 1]
-    for d in range(n):
-        o = DRIVE_BLOCK * d
-        ct = cts[d]
-        if ct.relaxation_length > 0.0:
-            out[d] = y[o + 12] / ct.r_l + y[o + 13] / ct.r_r
+    for k in range(n):
+        o = DRIVE_BLOCK * k
+        p = plant.drives[k]
+        cs = p.cs
+        if cs.relaxation_length > 0.0:
+            out[k] = y[o + 12] / cs.r_l + y[o + 13] / cs.r_r
         else:
-            law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-            law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-            out[d] = (N_scale[d, 0] * _wheel_creep_torque(law_l, ct.r_l, ct.N_l, y[o + 6], V, ct) / ct.r_l
-                      + N_scale[d, 1] * _wheel_creep_torque(law_r, ct.r_r, ct.N_r, y[o + 7], V, ct) / ct.r_r)
+            Ts_l, Ts_r = _creep_torques(y, o, x, V, p, -1, -1, True)
+            out[k] = plant.N_scale[k, 0] * Ts_l / cs.r_l + plant.N_scale[k, 1] * Ts_r / cs.r_r
 
 
-@njit(cache=True)
-def _vehicle_voltages(t, kms, foc, hold, use_pwm, u_dc, f_sw, volt):
-    """Each drive's stator voltage at time ``t``: the line (Eq. 5), or under FOC the held command (with PWM
-    the inverter's switched voltage)."""
-    for d in range(volt.shape[0]):
-        if foc[d]:
-            if use_pwm[d]:
-                ua, ub = _pwm(t, hold[d, 0], hold[d, 1], u_dc[d], f_sw[d])
+@njit
+def _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt):
+    """What the vehicle's drives hold over the step from ``t``: the wheel loads from the tractive forces at the
+    step's start (at the loads of the step before; as the Exudyn model's transfer function), each FOC drive's
+    sample, and each drive's stator voltage at the three stage times into ``volt`` (3, n, 2)."""
+    n = forces.shape[0]
+    if plant.transfer.shape[0] > 0:
+        vehicle_forces(y, plant, forces)
+        F = 0.0
+        for b in range(plant.n_bogie):
+            fb[b] = 0.0
+        for k in range(n):
+            F += forces[k]
+            fb[plant.which[k]] += forces[k]
+        for k in range(n):
+            dQ = plant.transfer[k, 0] * F + plant.transfer[k, 1] * fb[plant.which[k]]
+            plant.N_scale[k, 0] = (plant.N0[k, 0] + 0.5 * dQ) / plant.N0[k, 0]
+            plant.N_scale[k, 1] = (plant.N0[k, 1] + 0.5 * dQ) / plant.N0[k, 1]
+    for k in range(n):
+        if ctl.foc[k] and step % ctl.n_sub[k] == 0:
+            o = DRIVE_BLOCK * k
+            _traction(ctl.tstates[k], ctl.tps[k], ctl.chi[k] * y[o + 4], y[DRIVE_BLOCK * n + 1], ctl.touts[k])
+            _foc(ctl.fstates[k], ctl.cps[k], y[o + 8], y[o + 9], y[o + 4], ctl.touts[k, 0], ctl.fouts[k])
+            ctl.hold[k, 0] = ctl.fouts[k, 0]
+            ctl.hold[k, 1] = ctl.fouts[k, 1]
+            ctl.hold[k, 2] = ctl.fouts[k, 2]
+    for j in range(3):
+        tj = t if j == 0 else (t + 0.5 * h if j == 1 else t + h)  # the stage times
+        for k in range(n):
+            if ctl.foc[k]:
+                if ctl.use_pwm[k]:
+                    ua, ub = _pwm(tj, ctl.hold[k, 0], ctl.hold[k, 1], ctl.u_dc[k], ctl.f_sw[k])
+                else:
+                    ua = ctl.hold[k, 0]
+                    ub = ctl.hold[k, 1]
             else:
-                ua = hold[d, 0]
-                ub = hold[d, 1]
-        else:
-            ua, ub = _supply(t, kms[d])
-        volt[d, 0] = ua
-        volt[d, 1] = ub
+                ua, ub = _supply(tj, plant.drives[k].km)
+            volt[j, k, 0] = ua
+            volt[j, k, 1] = ub
 
 
-@njit(cache=True)
-def rk4_run_vehicle(y, t0, h, step0, n_steps, stride, out, row0, Iinv, K, C, kms, cts, m_v, res,
-                    N0, transfer, which, n_bogie, N_scale, foc, n_sub, chi, cps, fstates, fouts, tps, tstates,
-                    touts, hold, use_pwm, u_dc, f_sw):
-    """Classical RK4 of several drives on one vehicle (:func:`_rhs_vehicle`), in place on ``y``.
-
-    With the load transfer (``transfer`` (n, 2): per axle the coefficient of the total force and of its
-    bogie's force, ``which`` the axle's bogie), the wheel loads are set at the start of every step from the
-    tractive forces there (at the loads of the step before) and held over the step, as the Exudyn model's
-    pre-step function does: ΔQ_k = transfer[k,0]·F + transfer[k,1]·F_bogie, each wheel ΔQ_k/2. ``N0``
-    (n, 2) the static wheel loads. Drives with ``foc[k]`` are inverter-fed: every ``n_sub[k]`` steps their
-    controller samples the step's start as in :func:`rk4_run_foc` (traction control, then the current
-    controller), ``hold[k]`` = (u_alpha, u_beta, T_ref). Output rows: ``y``, then the held N_scale (2n),
-    then ``hold`` (3n)."""
+@njit
+def _vehicle_row(out, row, y, plant, ctl):
+    """Output row ``row`` of the vehicle kernel: the state, each drive's wheel-load scales, each drive's held
+    command."""
     m = y.shape[0]
-    n = Iinv.shape[0]
-    k1 = np.empty(m)
-    k2 = np.empty(m)
-    k3 = np.empty(m)
-    k4 = np.empty(m)
-    tmp = np.empty(m)
-    volt0 = np.empty((n, 2))
-    volt1 = np.empty((n, 2))
-    volt2 = np.empty((n, 2))
-    forces = np.empty(n)
-    fb = np.empty(n_bogie)
-    row = row0
-    half = 0.5 * h
-    use_transfer = transfer.shape[0] > 0
-    V_index = DRIVE_BLOCK * n + 1
-    for s in range(n_steps):
-        step = step0 + s
-        t = t0 + step * h
-        if use_transfer:
-            vehicle_forces(y, kms, cts, N_scale, forces)
-            F = 0.0
-            for b in range(n_bogie):
-                fb[b] = 0.0
-            for d in range(n):
-                F += forces[d]
-                fb[which[d]] += forces[d]
-            for d in range(n):
-                dQ = transfer[d, 0] * F + transfer[d, 1] * fb[which[d]]
-                N_scale[d, 0] = (N0[d, 0] + 0.5 * dQ) / N0[d, 0]
-                N_scale[d, 1] = (N0[d, 1] + 0.5 * dQ) / N0[d, 1]
-        for d in range(n):
-            if foc[d] and step % n_sub[d] == 0:
-                o = DRIVE_BLOCK * d
-                _traction(tstates[d], tps[d], chi[d] * y[o + 4], y[V_index], touts[d])
-                _foc(fstates[d], cps[d], y[o + 8], y[o + 9], y[o + 4], touts[d, 0], fouts[d])
-                hold[d, 0] = fouts[d, 0]
-                hold[d, 1] = fouts[d, 1]
-                hold[d, 2] = fouts[d, 2]
-        _vehicle_voltages(t, kms, foc, hold, use_pwm, u_dc, f_sw, volt0)
-        _vehicle_voltages(t + half, kms, foc, hold, use_pwm, u_dc, f_sw, volt1)
-        _vehicle_voltages(t + h, kms, foc, hold, use_pwm, u_dc, f_sw, volt2)
-        _rhs_vehicle(volt0, y, k1, Iinv, K, C, kms, cts, N_scale, m_v, res)
-        for i in range(m):
-            tmp[i] = y[i] + half * k1[i]
-        _rhs_vehicle(volt1, tmp, k2, Iinv, K, C, kms, cts, N_scale, m_v, res)
-        for i in range(m):
-            tmp[i] = y[i] + half * k2[i]
-        _rhs_vehicle(volt1, tmp, k3, Iinv, K, C, kms, cts, N_scale, m_v, res)
-        for i in range(m):
-            tmp[i] = y[i] + h * k3[i]
-        _rhs_vehicle(volt2, tmp, k4, Iinv, K, C, kms, cts, N_scale, m_v, res)
-        for i in range(m):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        for i in range(m):
-            if not math.isfinite(y[i]):
-                return i + 1, s + 1, row - row0
-        if (step + 1) % stride == 0:
-            for i in range(m):
-                out[row, i] = y[i]
-            for d in range(n):
-                out[row, m + 2 * d] = N_scale[d, 0]
-                out[row, m + 2 * d + 1] = N_scale[d, 1]
-                out[row, m + 2 * n + 3 * d] = hold[d, 0]
-                out[row, m + 2 * n + 3 * d + 1] = hold[d, 1]
-                out[row, m + 2 * n + 3 * d + 2] = hold[d, 2]
-            row += 1
-    return 0, n_steps, row - row0
+    n = plant.N_scale.shape[0]
+    for i in range(m):
+        out[row, i] = y[i]
+    for k in range(n):
+        out[row, m + 2 * k] = plant.N_scale[k, 0]
+        out[row, m + 2 * k + 1] = plant.N_scale[k, 1]
+        out[row, m + 2 * n + 3 * k] = ctl.hold[k, 0]
+        out[row, m + 2 * n + 3 * k + 1] = ctl.hold[k, 1]
+        out[row, m + 2 * n + 3 * k + 2] = ctl.hold[k, 2]
 
 
-# -- specialised kernels ------------------------------------------------------------------------
-# The kernels above choose the law from the table at run time, on every call, and test every feature flag.
-# The ones below are made by :func:`specialised` for one combination (law kind left, law kind right, patches,
-# relaxation, vehicle, FOC): the combination enters as closure constants, so numba compiles only that law and
-# those features into the loop (``mu``, ``mu_reg`` and the right-hand side are inlined, the constant branches
-# fold away). The equations are the same scalar functions (``electric.motor``, ``models.adhesion``,
-# ``models.contact``), called in the same order: the results are bit-identical to :func:`rk4_run` /
-# :func:`rk4_run_foc` (tests/test_kernels_specialised.py). Each combination is compiled once and cached on disk
-# (numba keys the cache by the closure's constants).
+# -- the kernel factory ----------------------------------------------------------------------------------
+def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
+    """The RK4 kernel of these compile-time constants (:class:`Combination`'s fields; ``VEHICLE``: several
+    drives on one vehicle, whose laws, features and supplies are read per drive at run time).
 
-@njit(cache=True, inline="always")
-def _rhs_spec(u_alpha, u_beta, y, dy, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH):
-    """:func:`_rhs` for the law kinds ``KL``, ``KR`` (coefficient tuples ``cl``, ``cr``; with ``PATCH`` the
-    law under each wheel from the table ``ct`` instead) and the features ``RELAX``, ``VEH``; ``cs`` the
-    ``ContactScalars``. ``Iinv``, ``K`` and ``C`` are tuples (:func:`_constants`), K and C row by row: arrays
-    passed to an inlined function are reference-counted at every call, and where LLVM does not unroll the
-    stage loop (the larger combinations) that cost 1.3x the run time (measured, Polach with the vehicle)."""
-    T_motor = _torque(y[8], y[9], y[10], y[11], km)
-    V = y[15]
-    if PATCH:
-        x = y[14]
-        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-        Ts_l = _wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[6], V, ct)
-        Ts_r = _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[7], V, ct)
-    else:
-        Ts_l = _law_creep_torque(KL, cl, cs.r_l, cs.N_l, y[6], V, cs.s_reg, cs.v_min)
-        Ts_r = _law_creep_torque(KR, cr, cs.r_r, cs.N_r, y[7], V, cs.s_reg, cs.v_min)
-    if RELAX:
-        rate = _speed_reg(V, cs.v_min) / cs.relaxation_length
-        T_l = y[12]
-        T_r = y[13]
-        dy[12] = rate * (Ts_l - T_l)
-        dy[13] = rate * (Ts_r - T_r)
-    else:
-        T_l = Ts_l
-        T_r = Ts_r
-        dy[12] = 0.0
-        dy[13] = 0.0
-    # Eq. (1) row by row as in _rhs, the terms of K's and C's structural zeros (SPARSITY) left out: adding
-    # 0·y changes no sum, so the result is the same
-    f = 0.0
-    f -= K[0] * y[0] + C[0] * y[4]
-    f -= K[1] * y[1] + C[1] * y[5]
-    f += T_motor
-    dy[4] = Iinv[0] * f
-    f = 0.0
-    f -= K[4] * y[0] + C[4] * y[4]
-    f -= K[5] * y[1] + C[5] * y[5]
-    f -= K[6] * y[2] + C[6] * y[6]
-    f -= K[7] * y[3] + C[7] * y[7]
-    dy[5] = Iinv[1] * f
-    f = 0.0
-    f -= K[9] * y[1] + C[9] * y[5]
-    f -= K[10] * y[2] + C[10] * y[6]
-    f -= T_l
-    dy[6] = Iinv[2] * f
-    f = 0.0
-    f -= K[13] * y[1] + C[13] * y[5]
-    f -= K[15] * y[3] + C[15] * y[7]
-    f -= T_r
-    dy[7] = Iinv[3] * f
-    dy[0] = y[4]
-    dy[1] = y[5]
-    dy[2] = y[6]
-    dy[3] = y[7]
-    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[8], y[9], y[10], y[11], y[4], km)
-    dy[8] = d0
-    dy[9] = d1
-    dy[10] = d2
-    dy[11] = d3
-    dy[14] = V
-    if VEH:
-        dy[15] = (T_l / cs.r_l + T_r / cs.r_r - _resistance(V, cs.res_a, cs.res_b, cs.res_c, cs.v_min)) / cs.vehicle_mass
-    else:
-        dy[15] = 0.0
-    dy[16] = _power(u_alpha, u_beta, y[8], y[9])
+        status, steps_done, rows_written = rk4(y, t0, h, step0, n_steps, stride, out, row0, plant, ctl)
 
+    advances ``y`` in place by ``n_steps`` steps of size ``h``, the step numbers from ``step0`` (t = t0 + step·h,
+    no accumulated round-off); after every ``stride``-th step writes a row to ``out[row]`` from ``row0``: the 16
+    states (under FOC then the held command), or the vehicle's row (:func:`_vehicle_row`). ``plant`` is a
+    :class:`DrivePlant` or :class:`VehiclePlant`, ``ctl`` a :class:`FocControl`, a :class:`VehicleControl` or
+    None. status 0 is success, else 1 + the index of the state that left the physical range (the vehicle: that
+    is not finite). Nothing is allocated per step.
 
-#: The entries of K and C that ``models.drivetrain.matrices`` always leaves zero (the wheels couple only
-#: through the pinion); the specialised kernels skip them, :func:`sparsity_holds` checks it per run.
-SPARSITY = ((0, 2), (0, 3), (2, 0), (2, 3), (3, 0), (3, 2))
+    ``stamp`` (the package's source stamp) is in the kernel's closure: numba keys its cache index by the
+    closure's contents, so an edit to any source file compiles the kernel anew (``models.numba_cache``)."""
 
-
-def sparsity_holds(K, C):
-    """K and C are zero where the specialised kernels assume it (else the table kernels are used)."""
-    return all(K[i, j] == 0.0 and C[i, j] == 0.0 for i, j in SPARSITY)
-
-
-@njit(cache=True, inline="always")
-def _constants(Iinv, K, C):
-    """``Iinv`` (4,) and ``K``, ``C`` (4, 4) as tuples of floats, K and C row by row (for :func:`_rhs_spec`)."""
-    return ((Iinv[0], Iinv[1], Iinv[2], Iinv[3]),
-            (K[0, 0], K[0, 1], K[0, 2], K[0, 3], K[1, 0], K[1, 1], K[1, 2], K[1, 3],
-             K[2, 0], K[2, 1], K[2, 2], K[2, 3], K[3, 0], K[3, 1], K[3, 2], K[3, 3]),
-            (C[0, 0], C[0, 1], C[0, 2], C[0, 3], C[1, 0], C[1, 1], C[1, 2], C[1, 3],
-             C[2, 0], C[2, 1], C[2, 2], C[2, 3], C[3, 0], C[3, 1], C[3, 2], C[3, 3]))
-
-
-_SPECIALISED = {}
-
-
-def combination(params, ct=None):
-    """The kernel combination of ``params``: (law kind left, right, patches, relaxation, vehicle, FOC). With
-    patches the law kinds are not fixed (−1: the table decides)."""
-    ct = ct if ct is not None else contact_tables(params)
-    patch = ct.seg_start.shape[0] > 0
-    kl = -1 if patch else int(ct.kinds[ct.law_l])
-    kr = -1 if patch else int(ct.kinds[ct.law_r])
-    return (kl, kr, patch, ct.relaxation_length > 0.0, ct.vehicle_mass > 0.0, bool(params.foc))
-
-
-def specialised(combo):
-    """The RK4 kernel compiled for ``combo`` (:func:`combination`): line-fed with the signature of
-    :func:`rk4_run` plus ``(cs, cl, cr)``, or under FOC that of :func:`rk4_run_foc` plus ``(cs, cl, cr)``."""
-    kernel = _SPECIALISED.get(combo)
-    if kernel is None:
-        kernel = _SPECIALISED[combo] = (_make_foc if combo[5] else _make_line)(*combo[:5])
-    return kernel
-
-
-def _make_line(KL, KR, PATCH, RELAX, VEH):
     @njit(cache=True)
-    def rk4_run_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv_a, K_a, C_a, km, ct, cs, cl, cr):
-        if y.shape[0] != N_Y:
+    def rk4(y, t0, h, step0, n_steps, stride, out, row0, plant, ctl):
+        stamp  # a closure cell: part of numba's cache key
+        if VEHICLE:
+            n_drives = len(plant.drives)
+            if y.shape[0] != DRIVE_BLOCK * n_drives + 2:
+                raise ValueError("the vehicle kernel's state has DRIVE_BLOCK entries per drive, then x, V")
+            volt = np.empty((3, n_drives, 2))
+            forces = np.empty(n_drives)
+            fb = np.empty(plant.n_bogie)
+        elif y.shape[0] != N_Y:
             raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
-        Iinv, K, C = _constants(Iinv_a, K_a, C_a)
-        n = N_Y
+        n = y.shape[0]
         dk = np.empty(n)
         acc = np.empty(n)
         tmp = np.empty(n)
         row = row0
         half = 0.5 * h
+        ua0 = ub0 = ua1 = ub1 = ua2 = ub2 = 0.0
         for s in range(n_steps):
             step = step0 + s
             t = t0 + step * h
-            ua0, ub0 = _supply(t, km)
-            ua1, ub1 = _supply(t + half, km)
-            ua2, ub2 = _supply(t + h, km)
+            # the stator voltage at the three distinct stage times, computed once each
+            if VEHICLE:
+                _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt)
+            elif FOC:
+                if step % ctl.n_sub == 0:
+                    # the controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
+                    # the current loop, whose voltage is held until the next sample (the one-sample delay)
+                    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
+                    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
+                    ctl.hold[0] = ctl.fout[0]
+                    ctl.hold[1] = ctl.fout[1]
+                    ctl.hold[2] = ctl.fout[2]
+                if ctl.use_pwm:  # the inverter's switched voltage, else the averaged inverter's
+                    ua0, ub0 = _pwm(t, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
+                    ua1, ub1 = _pwm(t + half, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
+                    ua2, ub2 = _pwm(t + h, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
+                else:
+                    ua0 = ua1 = ua2 = ctl.hold[0]
+                    ub0 = ub1 = ub2 = ctl.hold[1]
+            else:
+                ua0, ub0 = _supply(t, plant.km)
+                ua1, ub1 = _supply(t + half, plant.km)
+                ua2, ub2 = _supply(t + h, plant.km)
             # the four stages in a loop around one right-hand side: numba copies an inlined function once per
-            # call site, so four written-out calls compiled four right-hand sides with their laws (2.6-3.9x the
-            # compile time, measured; an inlined step function instead ran 1.35x slower). acc sums
-            # k1 + 2·k2 + 2·k3 + k4 in the order of that expression in rk4_run: the step is the same, bit for bit
-            # (tests/test_kernels_specialised.py)
+            # call site (four written-out calls compiled 2.6-3.9x longer, measured). acc sums k1 + 2·k2 + 2·k3 +
+            # k4 in the order of that expression
             for i in range(n):
                 tmp[i] = y[i]
             for stage in range(4):
-                if stage == 0:
-                    ua, ub = ua0, ub0
-                elif stage == 3:
-                    ua, ub = ua2, ub2
+                if VEHICLE:
+                    _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant)
                 else:
-                    ua, ub = ua1, ub1
-                _rhs_spec(ua, ub, tmp, dk, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-                if stage == 0:
-                    for i in range(n):
-                        acc[i] = dk[i]
-                        tmp[i] = y[i] + half * dk[i]
-                elif stage == 1:
-                    for i in range(n):
-                        acc[i] += 2.0 * dk[i]
-                        tmp[i] = y[i] + half * dk[i]
-                elif stage == 2:
-                    for i in range(n):
-                        acc[i] += 2.0 * dk[i]
-                        tmp[i] = y[i] + h * dk[i]
-                else:
-                    for i in range(n):
-                        acc[i] += dk[i]
-            for i in range(n):
-                y[i] += h / 6.0 * acc[i]
-            status = _check(y)
-            if status != 0:
-                return status, s + 1, row - row0
-            if (step + 1) % stride == 0:
-                for i in range(16):
-                    out[row, i] = y[i]
-                row += 1
-        return 0, n_steps, row - row0
-    return rk4_run_spec
-
-
-# -- the batched kernel: many variants of one combination in one call ---------------------------
-_BATCHED = {}
-
-
-def batched(combo):
-    """The batched RK4 kernel for a line-fed ``combo`` without patches (:func:`combination`):
-
-        rk4_batch(Y, h, n_steps, stride, out, Iinv, K, C, KM, CS, CL, CR, ct, status, done, rows)
-
-    advances every variant v (``Y[v]``, 17 entries, in place) by ``n_steps`` steps from t = 0 with that
-    variant's constants (``Iinv[v]``, ``K[v]``, ``C[v]``, ``KM[v]`` the ``MotorConstants``' fields, ``CS[v]``
-    the ``ContactScalars``', ``CL[v]``/``CR[v]`` the laws' coefficients; ``ct`` any variant's tables, unused
-    without patches) and writes the rows to ``out[v, 1:]`` (``out[v, 0]`` is the caller's), ``status[v]``, ``done[v]`` and ``rows[v]`` as
-    :func:`rk4_run` returns them. The same step as the one-at-a-time kernel, the same operations: the
-    results are identical to running each variant alone."""
-    if combo[2] or combo[5]:
-        raise ValueError(f"no batched kernel for {combo}: patches and FOC run one at a time")
-    kernel = _BATCHED.get(combo)
-    if kernel is None:
-        kernel = _BATCHED[combo] = _make_batch(combo[0], combo[1], combo[3], combo[4])
-    return kernel
-
-
-def _make_batch(KL, KR, RELAX, VEH):
-    PATCH = False
-
-    @njit(cache=True)
-    def rk4_batch(Y, h, n_steps, stride, out, Iinv, K, C, KM, CS, CL, CR, ct, status, done, rows):
-        if Y.shape[1] != N_Y:
-            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
-        n = N_Y
-        dk = np.empty(n)
-        acc = np.empty(n)
-        tmp = np.empty(n)
-        for v in range(Y.shape[0]):
-            m = KM[v]
-            km = MotorConstants(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9], m[10])
-            q = CS[v]
-            cs = ContactScalars(q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10])
-            a = CL[v]
-            cl = (a[0], a[1], a[2], a[3], a[4], a[5])
-            b = CR[v]
-            cr = (b[0], b[1], b[2], b[3], b[4], b[5])
-            y = Y[v]
-            Iv, Kv, Cv = _constants(Iinv[v], K[v], C[v])
-            ov = out[v]
-            row = 1  # out[v, 0]: the initial state, written by the caller
-            status[v] = 0
-            done[v] = n_steps
-            half = 0.5 * h
-            for step in range(n_steps):
-                t = 0.0 + step * h
-                # the step of rk4_run_spec, its stages in the same loop
-                ua0, ub0 = _supply(t, km)
-                ua1, ub1 = _supply(t + half, km)
-                ua2, ub2 = _supply(t + h, km)
-                for i in range(n):
-                    tmp[i] = y[i]
-                for stage in range(4):
                     if stage == 0:
                         ua, ub = ua0, ub0
                     elif stage == 3:
                         ua, ub = ua2, ub2
                     else:
                         ua, ub = ua1, ub1
-                    _rhs_spec(ua, ub, tmp, dk, Iv, Kv, Cv, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
-                    if stage == 0:
-                        for i in range(n):
-                            acc[i] = dk[i]
-                            tmp[i] = y[i] + half * dk[i]
-                    elif stage == 1:
-                        for i in range(n):
-                            acc[i] += 2.0 * dk[i]
-                            tmp[i] = y[i] + half * dk[i]
-                    elif stage == 2:
-                        for i in range(n):
-                            acc[i] += 2.0 * dk[i]
-                            tmp[i] = y[i] + h * dk[i]
-                    else:
-                        for i in range(n):
-                            acc[i] += dk[i]
-                for i in range(n):
-                    y[i] += h / 6.0 * acc[i]
-                st = _check(y)
-                if st != 0:
-                    status[v] = st
-                    done[v] = step + 1
-                    break
-                if (step + 1) % stride == 0:
-                    for i in range(16):
-                        ov[row, i] = y[i]
-                    row += 1
-            rows[v] = row
-    return rk4_batch
-
-
-def _make_foc(KL, KR, PATCH, RELAX, VEH):
-    @njit(cache=True)
-    def rk4_run_foc_spec(y, t0, h, step0, n_steps, stride, out, row0, Iinv_a, K_a, C_a, km, ct, n_sub, chi, cp,
-                         fstate, fout, tp, tstate, tout, hold, use_pwm, u_dc, f_sw, cs, cl, cr):
-        if y.shape[0] != N_Y:
-            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
-        Iinv, K, C = _constants(Iinv_a, K_a, C_a)
-        n = N_Y
-        dk = np.empty(n)
-        acc = np.empty(n)
-        tmp = np.empty(n)
-        row = row0
-        half = 0.5 * h
-        for s in range(n_steps):
-            step = step0 + s
-            t = t0 + step * h
-            if step % n_sub == 0:
-                _traction(tstate, tp, chi * y[4], y[15], tout)
-                _foc(fstate, cp, y[8], y[9], y[4], tout[0], fout)
-                hold[0] = fout[0]
-                hold[1] = fout[1]
-                hold[2] = fout[2]
-            if use_pwm:
-                ua0, ub0 = _pwm(t, hold[0], hold[1], u_dc, f_sw)
-                ua1, ub1 = _pwm(t + half, hold[0], hold[1], u_dc, f_sw)
-                ua2, ub2 = _pwm(t + h, hold[0], hold[1], u_dc, f_sw)
-            else:
-                ua0 = ua1 = ua2 = hold[0]
-                ub0 = ub1 = ub2 = hold[1]
-            # the stages of rk4_run_spec
-            for i in range(n):
-                tmp[i] = y[i]
-            for stage in range(4):
-                if stage == 0:
-                    ua, ub = ua0, ub0
-                elif stage == 3:
-                    ua, ub = ua2, ub2
-                else:
-                    ua, ub = ua1, ub1
-                _rhs_spec(ua, ub, tmp, dk, Iinv, K, C, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                    _rhs(ua, ub, tmp, dk, plant, KL, KR, PATCH, RELAX, VEH)
                 if stage == 0:
                     for i in range(n):
                         acc[i] = dk[i]
@@ -735,23 +464,38 @@ def _make_foc(KL, KR, PATCH, RELAX, VEH):
                         acc[i] += dk[i]
             for i in range(n):
                 y[i] += h / 6.0 * acc[i]
-            status = _check(y)
+            status = _check_finite(y) if VEHICLE else _check(y)
             if status != 0:
                 return status, s + 1, row - row0
             if (step + 1) % stride == 0:
-                for i in range(16):
-                    out[row, i] = y[i]
-                out[row, 16] = hold[0]
-                out[row, 17] = hold[1]
-                out[row, 18] = hold[2]
+                if VEHICLE:
+                    _vehicle_row(out, row, y, plant, ctl)
+                else:
+                    for i in range(16):
+                        out[row, i] = y[i]
+                    if FOC:
+                        out[row, 16] = ctl.hold[0]
+                        out[row, 17] = ctl.hold[1]
+                        out[row, 18] = ctl.hold[2]
                 row += 1
         return 0, n_steps, row - row0
-    return rk4_run_foc_spec
+    return rk4
 
 
-def specialised_args(ct):
-    """The arguments the specialised kernels take after the generic ones: ``(cs, cl, cr)``."""
-    patch = ct.seg_start.shape[0] > 0
-    cl = law_coefficients(ct, 0 if patch else ct.law_l)
-    cr = law_coefficients(ct, 0 if patch else ct.law_r)
-    return (contact_scalars(ct), cl, cr)
+_KERNELS = {}
+
+
+def kernel(combo: Combination):
+    """The one-drive RK4 kernel for ``combo`` (:func:`combination`), made once per process (:func:`_make_kernel`)."""
+    made = _KERNELS.get(combo)
+    if made is None:
+        made = _KERNELS[combo] = _make_kernel(*combo, False, numba_cache.source_stamp())
+    return made
+
+
+def vehicle_kernel():
+    """The RK4 kernel of several drives on one vehicle (:func:`_make_kernel` with ``VEHICLE``)."""
+    made = _KERNELS.get("vehicle")
+    if made is None:
+        made = _KERNELS["vehicle"] = _make_kernel(-1, -1, True, False, True, False, True, numba_cache.source_stamp())
+    return made

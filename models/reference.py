@@ -27,9 +27,8 @@ import numpy as np
 
 from electric.motor import supply_voltage
 
-from .drivetrain import matrices
-from .kernels import (N_OUT, N_STATES, _rhs, batched, combination, kernel_args, rk4_run, rk4_run_foc,
-                      sparsity_holds, specialised, specialised_args)
+from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, models.checks, the tests)
+from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_state as _initial_state
 from .results import Progress, SimulationDiverged, SimulationResult, run_steps
@@ -47,23 +46,22 @@ def rhs(params, t, y):
     y17 = np.zeros(N_STATES + 1)
     y17[:N_STATES] = y
     dy = np.zeros(N_STATES + 1)
-    args = kernel_args(params)
     ua, ub = supply_voltage(float(t), params.motor.k)
-    _rhs(ua, ub, y17, dy, *args)
+    rhs_at(ua, ub, y17, dy, drive_plant(params))
     return dy[:N_STATES]
 
 
-def foc_kernel_args(params):
-    """The controller arguments of :func:`rk4_run_foc` after ``kernel_args``: (n_sub, χ, FOC constants,
-    FOC state, FOC outputs, traction constants, traction state, traction outputs, hold, PWM, u_dc, f_sw),
-    the states at the run's start (``models.initial.controller_initial_state``)."""
+def foc_control(params) -> FocControl:
+    """The controller of a FOC run (``models.kernels.FocControl``), its states at the run's start
+    (``models.initial.controller_initial_state``)."""
     from electric import N_FOC_OUT, N_TRACTION_OUT, foc_constants, traction_constants
     s = params.supply
     n_sub = int(round(s.T_s / params.simulation.h))
     fstate, tstate, hold = controller_initial_state(params, initial_state(params))
-    return (n_sub, float(params.drivetrain.chi), foc_constants(s, params.motor), fstate, np.zeros(N_FOC_OUT),
-            traction_constants(params.control, s.T_s), tstate, np.zeros(N_TRACTION_OUT), hold, bool(s.pwm),
-            float(s.u_dc), float(s.f_sw))
+    return FocControl(n_sub=n_sub, chi=float(params.drivetrain.chi), cp=foc_constants(s, params.motor),
+                      fstate=fstate, fout=np.zeros(N_FOC_OUT), tp=traction_constants(params.control, s.T_s),
+                      tstate=tstate, tout=np.zeros(N_TRACTION_OUT), hold=hold, use_pwm=bool(s.pwm),
+                      u_dc=float(s.u_dc), f_sw=float(s.f_sw))
 
 
 #: Rows of the time series a streamed run keeps in memory for its summary (the run's tail).
@@ -109,77 +107,65 @@ def simulate(params, progress=True, stream_to=None):
 
 
 def _kernel(params):
-    """(kernel, its constant arguments, output width, the first output row) for ``params``: the kernel
-    specialised for its laws and features (``models.kernels.specialised``), line-fed (the arguments of
-    ``rk4_run``) or under FOC (those of ``rk4_run_foc``, with the controller's states)."""
-    args = kernel_args(params)
-    ct = args[-1]
-    if sparsity_holds(args[1], args[2]):
-        kernel = specialised(combination(params, ct))
-        extra = specialised_args(ct)
-    else:  # a drivetrain the specialised kernels do not assume: the table kernels
-        kernel, extra = (rk4_run_foc if params.foc else rk4_run), ()
+    """(kernel, its constant arguments, output width, the first output row) for ``params``: the kernel of its
+    laws, features and supply (``models.kernels.kernel``), under FOC with the controller's states."""
+    plant = drive_plant(params)
+    run = kernel(combination(params, plant.ct))
     y0 = initial_state(params)
     if not params.foc:
-        return kernel, args + extra, N_STATES, y0
-    fa = foc_kernel_args(params)
-    return kernel, args + fa + extra, N_OUT, np.concatenate([y0, fa[-4]])  # the held command before the first sample
+        return run, (plant, None), N_STATES, y0
+    ctl = foc_control(params)
+    return run, (plant, ctl), N_OUT, np.concatenate([y0, ctl.hold])  # the held command before the first sample
 
 
 def batch_key(params):
-    """What variants must share to be advanced together by ``models.kernels.batched``: (combination, h,
-    steps, stride); None for a run that goes alone (FOC, patches, a drivetrain off the assumed sparsity)."""
+    """What variants must share to be advanced together by :func:`simulate_batch`: (combination, h, steps,
+    stride); None for a run that goes alone (FOC, patches)."""
     if params.foc:
         return None
-    args = kernel_args(params)
-    if not sparsity_holds(args[1], args[2]):
-        return None
-    combo = combination(params, args[-1])
-    if combo[2]:
+    combo = combination(params)
+    if combo.patches:
         return None
     n_steps, stride = run_steps(params)
     return combo, float(params.simulation.h), n_steps, stride
 
 
 def load_batched(key):
-    """Compile or load the batched kernel of ``key`` (:func:`batch_key`) now (before worker processes fork)."""
-    kernel = batched(key[0])
-    _run_batch(kernel, [], key)
-    return kernel
+    """Compile or load the kernel of ``key`` (:func:`batch_key`) now (before worker processes fork)."""
+    run = kernel(key[0])
+    run(np.zeros(N_STATES + 1), 0.0, key[1], 0, 0, key[3], np.empty((1, N_STATES)), 0, drive_plant(DriveParameters()),
+        None)  # no steps: the types are those of every line-fed run
+    return run
 
 
-def _run_batch(kernel, params_list, key):
+def _run_batch(run, params_list, key):
+    """Each variant of ``params_list`` through the kernel ``run``, one call each: (final states, output rows,
+    status, steps done, rows, wall time of all calls)."""
     _, h, n_steps, stride = key
     nv = len(params_list)
     n_rows = n_steps // stride
     Y = np.zeros((nv, N_STATES + 1))
     out = np.empty((nv, n_rows + 1, N_STATES))
-    Iinv, K, C = np.empty((nv, 4)), np.empty((nv, 4, 4)), np.empty((nv, 4, 4))
-    KM, CS, CL, CR = np.empty((nv, 11)), np.empty((nv, 11)), np.empty((nv, 6)), np.empty((nv, 6))
-    ct = None
+    plants = [drive_plant(p) for p in params_list]
     for v, p in enumerate(params_list):
-        Iinv[v], K[v], C[v], km, ct = kernel_args(p)
-        KM[v] = km
-        cs, cl, cr = specialised_args(ct)
-        CS[v], CL[v], CR[v] = cs, cl, cr
         Y[v, :N_STATES] = initial_state(p)
         out[v, 0] = Y[v, :N_STATES]
-    if ct is None:
-        ct = kernel_args(DriveParameters())[-1]
-    status, done, rows = np.zeros(nv, np.int64), np.zeros(nv, np.int64), np.zeros(nv, np.int64)
+    status, done, rows = np.zeros(nv, np.int64), np.zeros(nv, np.int64), np.ones(nv, np.int64)
     t0 = time.perf_counter()
-    kernel(Y, h, n_steps if nv else 0, stride, out, Iinv, K, C, KM, CS, CL, CR, ct, status, done, rows)
+    for v in range(nv):
+        status[v], done[v], wrote = run(Y[v], 0.0, h, 0, n_steps, stride, out[v], 1, plants[v], None)
+        rows[v] += wrote
     return Y, out, status, done, rows, time.perf_counter() - t0
 
 
 def simulate_batch(params_list):
-    """Run variants that share one :func:`batch_key` together with the batched kernel. Returns, per
-    variant, its ``SimulationResult`` or the ``SimulationDiverged`` it would raise alone: the same numbers
-    as :func:`simulate` of each (``wall_time`` is the batch's share per variant)."""
+    """Run variants that share one :func:`batch_key` together: the kernel loaded once, then called for each.
+    Returns, per variant, its ``SimulationResult`` or the ``SimulationDiverged`` it would raise alone: the
+    same numbers as :func:`simulate` of each (``wall_time`` is the batch's share per variant)."""
     key = batch_key(params_list[0])
     if key is None or any(batch_key(p) != key for p in params_list[1:]):
         raise ValueError("simulate_batch: the variants do not share one batch key")
-    Y, out, status, done, rows, wall = _run_batch(batched(key[0]), params_list, key)
+    Y, out, status, done, rows, wall = _run_batch(kernel(key[0]), params_list, key)
     sim_h, stride = key[1], key[3]
     results = []
     for v, p in enumerate(params_list):

@@ -3,7 +3,7 @@ one-sample-period map of the motor, the drivetrain, the contact and the controll
 
 Over one sample period T_s the controller samples at its start (traction control, then ``foc_step``, whose
 voltage command carries the one-sample computation delay), the inverter holds the voltage, and the reference
-RK4 integrates the drive (``models.kernels.rk4_run_foc``, the kernel the simulation uses). Written in the
+RK4 integrates the drive (``models.kernels.kernel``, the kernel the simulation uses). Written in the
 rotor-flux frame of the controller (every αβ quantity rotated by −θ_s) and with relative mechanical angles,
 this map z_k → z_{k+1} is time-invariant for the averaged inverter, and the drive's steady state is its fixed
 point, found by Newton from the continuous approximation (``models.steady_state.foc_operating_point``). A
@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .kernels import N_OUT, N_STATES, kernel_args, rk4_run_foc
+from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel
 from .steady_state import foc_operating_point_with_notes
 
 FOC_Z_NAMES_HEAD = ("theta_clutch", "theta_axle_l", "theta_axle_r", "omega_motor", "omega_pinion", "omega_wheel_l",
@@ -53,7 +53,8 @@ class SampledFocMap:
         self.relax = p.track.relaxation_length > 0
         self.vehicle = p.vehicle.mass > 0
         from electric import N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT, N_TRACTION_STATE, foc_constants, traction_constants
-        self.kargs = kernel_args(p)
+        self.plant = drive_plant(p)
+        self.kernel = kernel(combination(p, self.plant.ct))
         s = p.supply
         self.n_sub = int(round(s.T_s / self.h))
         self.cp = foc_constants(s, p.motor)
@@ -132,8 +133,9 @@ class SampledFocMap:
         """z after one sample period."""
         y, f, t = self.to_arrays(z)
         hold = np.zeros(3)
-        rk4_run_foc(y, 0.0, self.h, 0, self.n_sub, self.n_sub + 1, self.out, 0, *self.kargs, self.n_sub, self.chi,
-                    self.cp, f, self.fout, self.tp, t, self.tout, hold, False, self.u_dc, self.f_sw)
+        ctl = FocControl(self.n_sub, self.chi, self.cp, f, self.fout, self.tp, t, self.tout, hold, False, self.u_dc,
+                         self.f_sw)
+        self.kernel(y, 0.0, self.h, 0, self.n_sub, self.n_sub + 1, self.out, 0, self.plant, ctl)
         return self.from_arrays(y, f, t)
 
     def jacobian(self, z):
