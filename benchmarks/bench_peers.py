@@ -1,6 +1,6 @@
 """The package against peers on the same equations, in one run: scipy ``solve_ivp`` (RK45, and DOP853 with
-``--dop853``) with a numba-compiled right-hand side (the package's own ``models.kernels._rhs``, the table
-kernel's), the reference solver, the hand-written floor (``benchmarks/floor.py``) and exudyn-rk4.
+``--dop853``) with a numba-compiled right-hand side (the package's own, ``models.kernels.rhs_at``), the
+reference solver, the hand-written floor (``benchmarks/floor.py``) and exudyn-rk4.
 
     python benchmarks/bench_peers.py [--repeat 3] [--t-end 10] [--rtol 1e-6] [--dop853] [--no-exudyn]
 
@@ -27,15 +27,15 @@ from numba import njit  # noqa: E402
 from floor import floor_args, make_floor  # noqa: E402
 from models import DriveParameters, simulate  # noqa: E402
 from models.compiled import supply as _supply  # noqa: E402
-from models.kernels import N_STATES, _rhs, kernel_args  # noqa: E402
+from models.kernels import N_STATES, drive_plant, rhs_at  # noqa: E402
 from models.reference import initial_state  # noqa: E402
 
 
-@njit(cache=True)
-def _f(t, y, Iinv, K, C, km, ct):
+@njit  # not cached on disk: it is compiled from the package's files (models/numba_cache.py)
+def _f(t, y, plant):
     dy = np.empty(y.shape[0])
-    ua, ub = _supply(t, km)
-    _rhs(ua, ub, y, dy, Iinv, K, C, km, ct)
+    ua, ub = _supply(t, plant.km)
+    rhs_at(ua, ub, y, dy, plant)
     return dy
 
 
@@ -50,7 +50,7 @@ def main():
     from scipy.integrate import solve_ivp
     p = DriveParameters().replace(simulation=dict(t_end=args.t_end, h=1e-4, output_dt=5e-4),
                                   initial=dict(currents="steady-state", twist0=1e-5))
-    kargs = kernel_args(p)
+    kargs = (drive_plant(p),)
     y0 = np.zeros(N_STATES + 1)
     y0[:N_STATES] = initial_state(p)
     atol = args.rtol * np.maximum(1.0, np.abs(y0))

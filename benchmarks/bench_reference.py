@@ -23,8 +23,8 @@ sys.path[:0] = [str(ROOT), str(ROOT / "benchmarks")]  # this checkout's package,
 from floor import floor_args, make_floor  # noqa: E402
 
 from models import loads_config, simulate  # noqa: E402
-from models.kernels import kernel_args  # noqa: E402
-from models.reference import foc_kernel_args, initial_state  # noqa: E402
+from models.contact import contact_tables  # noqa: E402
+from models.reference import foc_control, initial_state  # noqa: E402
 
 START = ['initial.currents="steady-state"', "initial.twist0=1e-5", "simulation.output_dt=5e-4"]
 FEATURES = ["track.relaxation_length=0.005", "track.creep_regularization=0.0025", "vehicle.mass=20e3",
@@ -41,7 +41,7 @@ CASES = {
 
 
 def floor_case(p):
-    ct = kernel_args(p)[-1]
+    ct = contact_tables(p)
     law = int(ct.kinds[ct.law_l])
     run = make_floor(law, ct.relaxation_length > 0, ct.vehicle_mass > 0, ct.s_reg > 0, p.foc)
     P, cl, cr, u_amp, w_e = floor_args(p)
@@ -50,8 +50,8 @@ def floor_case(p):
     y0 = np.zeros(17)
     y0[:16] = initial_state(p)
     if p.foc:
-        fa = foc_kernel_args(p)
-        n_sub, cp, fstate, fout, tp, tstate, tout, hold = fa[0], fa[2], fa[3], fa[4], fa[5], fa[6], fa[7], fa[8]
+        c = foc_control(p)
+        n_sub, cp, fstate, fout, tp, tstate, tout, hold = c.n_sub, c.cp, c.fstate, c.fout, c.tp, c.tstate, c.tout, c.hold
     else:
         n_sub, cp, fstate, fout, tp, tstate, tout, hold = 1, None, None, None, None, None, None, None
         cp = tp = ()

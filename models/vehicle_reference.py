@@ -1,5 +1,5 @@
 """The reference model of several drives on one vehicle: the hand-built block matrices and a compiled RK4
-(``models.kernels.rk4_run_vehicle``), the cross-check of ``models.vehicle`` (docs/vehicle.md).
+(``models.kernels.vehicle_kernel``), the cross-check of ``models.vehicle`` (docs/vehicle.md).
 
 Drive k has the 4 mechanical coordinates of Eq. (1) with its own hand-built I_k, K_k, C_k
 (``models.drivetrain``); the vehicle adds one coordinate, its position x. The whole system's matrices
@@ -21,7 +21,7 @@ import numpy as np
 from .contact import contact_tables
 from .drivetrain import matrices
 from .initial import initial_state
-from .kernels import DRIVE_BLOCK, rk4_run_vehicle
+from .kernels import DRIVE_BLOCK, VehicleControl, VehiclePlant, drive_plant, vehicle_kernel
 from .results import run_steps
 from .timeseries import AXLE_COLUMNS, INDEX, VEHICLE_COLUMNS, derived_columns
 
@@ -77,44 +77,41 @@ def block_matrices(vehicle, include_creep=False, state=None):
     return M, K, D
 
 
-def _args(vehicle):
-    from electric import N_FOC_OUT, N_TRACTION_OUT, foc_constants, traction_constants
+def _plant_and_control(vehicle):
+    """The vehicle kernel's :class:`~models.kernels.VehiclePlant` and :class:`~models.kernels.VehicleControl`
+    at the run's start (every drive gets the controller arrays; only the FOC drives use them)."""
+    from electric import N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT, N_TRACTION_STATE, foc_constants, traction_constants
     from .initial import controller_initial_state
     n = vehicle.n_axles
-    Iinv = np.empty((n, 4))
-    K = np.empty((n, 4, 4))
-    C = np.empty((n, 4, 4))
-    for k, p in enumerate(vehicle.axles):
-        I, K[k], C[k] = matrices(p)
-        Iinv[k] = 1.0 / np.diag(I)
-    kms = tuple(p.motor.k for p in vehicle.axles)
-    cts = tuple(contact_tables(p) for p in vehicle.axles)
-    base = vehicle.axles[0]
-    res = np.array([vehicle.resistance_a, vehicle.resistance_b, vehicle.resistance_c, base.track.creep_speed_min])
-    N0 = np.array([[ct.N_l, ct.N_r] for ct in cts])
+    axles = vehicle.axles
+    drives = tuple(drive_plant(p) for p in axles)
     if vehicle.load_transfer:
         body, bogie, which = vehicle._coefficients()
         transfer = np.column_stack([body, bogie])
     else:
         transfer, which = np.zeros((0, 2)), np.zeros(n, dtype=np.int64)
-    # the controllers (every drive gets the arrays; only foc[k] drives use them)
-    foc = np.array([p.foc for p in vehicle.axles])
-    n_sub = np.array([max(1, int(round(p.supply.T_s / p.simulation.h))) for p in vehicle.axles], dtype=np.int64)
-    chi = np.array([p.drivetrain.chi for p in vehicle.axles])
-    cps = tuple(foc_constants(p.supply, p.motor) for p in vehicle.axles)
-    tps = tuple(traction_constants(p.control, p.supply.T_s) for p in vehicle.axles)
-    from electric import N_FOC_STATE, N_TRACTION_STATE
+    plant = VehiclePlant(drives=drives, m_v=float(vehicle.mass), res_a=float(vehicle.resistance_a),
+                         res_b=float(vehicle.resistance_b), res_c=float(vehicle.resistance_c),
+                         v_min=float(axles[0].track.creep_speed_min),
+                         N0=np.array([[d.cs.N_l, d.cs.N_r] for d in drives]), transfer=transfer,
+                         which=np.asarray(which, dtype=np.int64), n_bogie=len(vehicle.bogies), N_scale=np.ones((n, 2)))
     states = [controller_initial_state(p, initial_state(p)) if p.foc else
-              (np.zeros(N_FOC_STATE), np.zeros(N_TRACTION_STATE), np.zeros(3)) for p in vehicle.axles]
-    fstates = np.array([st[0] for st in states])
-    tstates = np.array([st[1] for st in states])
-    hold = np.array([st[2] for st in states])
-    fouts, touts = np.zeros((n, N_FOC_OUT)), np.zeros((n, N_TRACTION_OUT))
-    pwm = np.array([bool(p.supply.pwm) for p in vehicle.axles])
-    u_dc = np.array([float(p.supply.u_dc) for p in vehicle.axles])
-    f_sw = np.array([float(p.supply.f_sw) for p in vehicle.axles])
-    return ((Iinv, K, C, kms, cts, float(vehicle.mass), res, N0, transfer, np.asarray(which, dtype=np.int64),
-             len(vehicle.bogies)), (foc, n_sub, chi, cps, fstates, fouts, tps, tstates, touts, hold, pwm, u_dc, f_sw))
+              (np.zeros(N_FOC_STATE), np.zeros(N_TRACTION_STATE), np.zeros(3)) for p in axles]
+    ctl = VehicleControl(
+        foc=np.array([p.foc for p in axles]),
+        n_sub=np.array([max(1, int(round(p.supply.T_s / p.simulation.h))) for p in axles], dtype=np.int64),
+        chi=np.array([p.drivetrain.chi for p in axles]),
+        cps=tuple(foc_constants(p.supply, p.motor) for p in axles), fstates=np.array([st[0] for st in states]),
+        fouts=np.zeros((n, N_FOC_OUT)), tps=tuple(traction_constants(p.control, p.supply.T_s) for p in axles),
+        tstates=np.array([st[1] for st in states]), touts=np.zeros((n, N_TRACTION_OUT)),
+        hold=np.array([st[2] for st in states]), use_pwm=np.array([bool(p.supply.pwm) for p in axles]),
+        u_dc=np.array([float(p.supply.u_dc) for p in axles]), f_sw=np.array([float(p.supply.f_sw) for p in axles]))
+    return plant, ctl
+
+
+def _copy(nt):
+    """A NamedTuple with its arrays copied (a throw-away run that only loads the kernel)."""
+    return type(nt)(*(a.copy() if isinstance(a, np.ndarray) else a for a in nt))
 
 
 def initial(vehicle):
@@ -135,18 +132,17 @@ def simulate(vehicle):
     sim = base.simulation
     n = vehicle.n_axles
     n_steps, stride = run_steps(base)
-    args, ctrl = _args(vehicle)
+    plant, ctl = _plant_and_control(vehicle)
     y = initial(vehicle)
     m = y.shape[0]
     out = np.empty((n_steps // stride + 1, m + 5 * n))
     out[0, :m] = y
     out[0, m:m + 2 * n] = 1.0
-    out[0, m + 2 * n:] = ctrl[9].ravel()  # the commands held before the first sample
-    N_scale = np.ones((n, 2))
-    copies = tuple(a.copy() if isinstance(a, np.ndarray) else a for a in ctrl)
-    rk4_run_vehicle(y.copy(), 0.0, sim.h, 0, 0, stride, out, 1, *args, N_scale.copy(), *copies)  # compile first
+    out[0, m + 2 * n:] = ctl.hold.ravel()  # the commands held before the first sample
+    run = vehicle_kernel()
+    run(y.copy(), 0.0, sim.h, 0, 0, stride, out, 1, _copy(plant), _copy(ctl))  # compile or load first
     t0 = time.perf_counter()
-    status, done, rows = rk4_run_vehicle(y, 0.0, sim.h, 0, n_steps, stride, out, 1, *args, N_scale, *ctrl)
+    status, done, rows = run(y, 0.0, sim.h, 0, n_steps, stride, out, 1, plant, ctl)
     wall = time.perf_counter() - t0
     out = out[:rows + 1]
     if status:
