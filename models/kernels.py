@@ -90,9 +90,15 @@ class FocControl(NamedTuple):
 
 
 class VehiclePlant(NamedTuple):
-    """Several drives on one vehicle (``models.vehicle_reference``)."""
+    """Several drives on one vehicle (``models.vehicle_reference``): per drive, front first, a
+    :class:`DrivePlant`'s fields without the laws' coefficients (each drive's laws come from its table). Tuples
+    of each field, not of plants: indexing a tuple by the drive copies the element (of a plant, its arrays
+    reference-counted)."""
 
-    drives: tuple          # DrivePlant per drive, front first
+    drive: tuple           # DrivetrainConstants per drive
+    km: tuple              # MotorConstants per drive
+    ct: tuple              # ContactTables per drive
+    cs: tuple              # ContactScalars per drive
     m_v: float             # vehicle mass [kg]
     res_a: float           # running resistance (``models.contact.running_resistance``)
     res_b: float
@@ -142,33 +148,34 @@ def combination(params, ct=None) -> Combination:
 
 # -- the right-hand side -------------------------------------------------------------------------------
 @njit(inline="always")
-def _creep_torques(y, o, x, V, plant, KL, KR, PATCH):
+def _creep_torques(y, o, x, V, ct, cs, cl, cr, KL, KR, PATCH):
     """The law's creep torques r·μ(s, w)·N of the drive whose block starts at ``y[o]``: the law kinds ``KL``,
     ``KR`` with the plant's coefficients, or with ``PATCH`` the law under each wheel at ``x`` from the table."""
-    ct = plant.ct
-    cs = plant.cs
     if PATCH:
         law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
         law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
         return (_wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[o + 6], V, ct),
                 _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[o + 7], V, ct))
-    return (_law_creep_torque(KL, plant.cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min),
-            _law_creep_torque(KR, plant.cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min))
+    return (_law_creep_torque(KL, cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min),
+            _law_creep_torque(KR, cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min))
 
 
 @njit(inline="always")  # inlined: the compile-time flags fold away, the constants stay in registers
-def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL, KR, PATCH, RELAX, SCALED):
+def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, d, km, ct, cs, cl, cr, N_scale_l, N_scale_r, KL, KR, PATCH, RELAX,
+               SCALED):
     """dy/dt of one drive's 14 states ``y[o:o + 14]`` (φ1..φ4, φ̇1..φ̇4, the currents, T_l, T_r) at the vehicle's
     position ``x`` and speed ``V``, for the stator voltage (u_alpha, u_beta). With ``SCALED`` the creep torques
     are scaled by the wheel loads over the static ones (the vehicle's load transfer). Returns the creep torques
-    (T_l, T_r) on the wheels."""
-    Ts_l, Ts_r = _creep_torques(y, o, x, V, plant, KL, KR, PATCH)
+    (T_l, T_r) on the wheels. ``d, km, ct, cs, cl, cr`` are a :class:`DrivePlant`'s fields, passed one by one:
+    a tuple that holds arrays (the tables), passed whole to an inlined function, is reference-counted at every
+    stage (3.7x the run time, measured)."""
+    Ts_l, Ts_r = _creep_torques(y, o, x, V, ct, cs, cl, cr, KL, KR, PATCH)
     if SCALED:
         Ts_l = N_scale_l * Ts_l
         Ts_r = N_scale_r * Ts_r
     if RELAX:
         # (L/V̄)·dT/dt + T = r·μ·N: the creep torque lags the creep
-        rate = _speed_reg(V, plant.cs.v_min) / plant.cs.relaxation_length
+        rate = _speed_reg(V, cs.v_min) / cs.relaxation_length
         T_l = y[o + 12]
         T_r = y[o + 13]
         dy[o + 12] = rate * (Ts_l - T_l)
@@ -178,7 +185,6 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL,
         T_r = Ts_r
         dy[o + 12] = 0.0
         dy[o + 13] = 0.0
-    d = plant.drive
     phi_rotor, phi_pinion, phi_wheel_l, phi_wheel_r = y[o], y[o + 1], y[o + 2], y[o + 3]  # φ1..φ4
     om_rotor, om_pinion, om_wheel_l, om_wheel_r = y[o + 4], y[o + 5], y[o + 6], y[o + 7]  # φ̇1..φ̇4
     # Eq. (1): I·φ̈ = M_drive − M_creep − K·φ − C·φ̇, each row's K·φ + C·φ̇ summed term by term in the order of
@@ -186,7 +192,7 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL,
     # positive ones subtracted: the same numbers bit for bit
     M = 0.0 - (d.k1 * phi_rotor + d.c1 * om_rotor)  # rotor: the clutch
     M += d.k1 * phi_pinion + d.c1 * om_pinion
-    M += _torque(y[o + 8], y[o + 9], y[o + 10], y[o + 11], plant.km)  # M_s, Eq. (6)
+    M += _torque(y[o + 8], y[o + 9], y[o + 10], y[o + 11], km)  # M_s, Eq. (6)
     dy[o + 4] = d.inv_I_rotor * M
     M = 0.0 + (d.k1 * phi_rotor + d.c1 * om_rotor)  # pinion: the clutch and both axle halves through the gear
     M -= d.k_pinion * phi_pinion + d.c_pinion * om_pinion
@@ -205,7 +211,7 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL,
     dy[o + 1] = om_pinion
     dy[o + 2] = om_wheel_l
     dy[o + 3] = om_wheel_r
-    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[o + 8], y[o + 9], y[o + 10], y[o + 11], om_rotor, plant.km)  # Eq. (5)
+    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[o + 8], y[o + 9], y[o + 10], y[o + 11], om_rotor, km)  # Eq. (5)
     dy[o + 8] = d0
     dy[o + 9] = d1
     dy[o + 10] = d2
@@ -214,12 +220,12 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, plant, N_scale_l, N_scale_r, KL,
 
 
 @njit(inline="always")
-def _rhs(u_alpha, u_beta, y, dy, plant, KL, KR, PATCH, RELAX, VEH):
+def _rhs(u_alpha, u_beta, y, dy, d, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH):
     """dy/dt of one drive's 16 states plus the energy accumulator (``y[16]``) into ``dy``; ``VEH``: the
     vehicle's mass moves V (m_v·dV/dt = T_l/r_l + T_r/r_r − F_res(V)), else V is constant."""
     V = y[15]
-    T_l, T_r = _drive_rhs(u_alpha, u_beta, y, dy, 0, y[14], V, plant, 1.0, 1.0, KL, KR, PATCH, RELAX, False)
-    cs = plant.cs
+    T_l, T_r = _drive_rhs(u_alpha, u_beta, y, dy, 0, y[14], V, d, km, ct, cs, cl, cr, 1.0, 1.0, KL, KR, PATCH, RELAX,
+                          False)
     dy[14] = V
     if VEH:
         dy[15] = (T_l / cs.r_l + T_r / cs.r_r - _resistance(V, cs.res_a, cs.res_b, cs.res_c, cs.v_min)) / cs.vehicle_mass
@@ -228,24 +234,24 @@ def _rhs(u_alpha, u_beta, y, dy, plant, KL, KR, PATCH, RELAX, VEH):
     dy[16] = _power(u_alpha, u_beta, y[8], y[9])
 
 
-@njit(inline="always")
+@njit  # not inlined: the plant holds arrays (see _drive_rhs), and one call per stage costs nothing here
 def _rhs_vehicle(volt, stage_time, y, dy, plant):
     """dy/dt of the drives on one vehicle: drive k's block ``y[15k:15k+15]`` (:data:`DRIVE_BLOCK`, its energy
     last), then the vehicle's x, V; ``volt[stage_time, k]`` drive k's stator voltage. The laws come from each
     drive's table, relaxation per drive; m_v·dV/dt = Σ_k (T_l/r_l + T_r/r_r) − F_res(V)."""
-    n = len(plant.drives)
+    n = len(plant.drive)
     x = y[DRIVE_BLOCK * n]
     V = y[DRIVE_BLOCK * n + 1]
     F = 0.0
     for k in range(n):
         o = DRIVE_BLOCK * k
-        p = plant.drives[k]
+        cs = plant.cs[k]
         ua = volt[stage_time, k, 0]
         ub = volt[stage_time, k, 1]
-        T_l, T_r = _drive_rhs(ua, ub, y, dy, o, x, V, p, plant.N_scale[k, 0], plant.N_scale[k, 1], -1, -1, True,
-                              p.cs.relaxation_length > 0.0, True)
+        T_l, T_r = _drive_rhs(ua, ub, y, dy, o, x, V, plant.drive[k], plant.km[k], plant.ct[k], cs, (), (),
+                              plant.N_scale[k, 0], plant.N_scale[k, 1], -1, -1, True, cs.relaxation_length > 0.0, True)
         dy[o + 14] = _power(ua, ub, y[o + 8], y[o + 9])
-        F += T_l / p.cs.r_l + T_r / p.cs.r_r
+        F += T_l / cs.r_l + T_r / cs.r_r
     dy[DRIVE_BLOCK * n] = V
     dy[DRIVE_BLOCK * n + 1] = (F - _resistance(V, plant.res_a, plant.res_b, plant.res_c, plant.v_min)) / plant.m_v
 
@@ -255,34 +261,32 @@ def rhs_at(u_alpha, u_beta, y, dy, plant):
     """:func:`_rhs` with the laws from the table and the features read from ``plant`` at run time (one
     compiled function for every parameter set: ``models.reference.rhs``, the scipy peers)."""
     cs = plant.cs
-    _rhs(u_alpha, u_beta, y, dy, plant, -1, -1, True, cs.relaxation_length > 0.0, cs.vehicle_mass > 0.0)
+    _rhs(u_alpha, u_beta, y, dy, plant.drive, plant.km, plant.ct, cs, plant.cl, plant.cr, -1, -1, True,
+         cs.relaxation_length > 0.0, cs.vehicle_mass > 0.0)
 
 
 # -- the checks, the controllers and the output rows ---------------------------------------------------
+@njit(inline="always")
+def _bound(i):
+    """The physical bound of one-drive state ``i`` (``models.results``); the position x has none."""
+    if i < 4:
+        return ANGLE_LIMIT
+    if i < 8:
+        return OMEGA_LIMIT
+    if i < 12:
+        return CURRENT_LIMIT
+    if i < 14:
+        return TORQUE_LIMIT
+    return SPEED_LIMIT if i == 15 else math.inf
+
+
 @njit
 def _check(y):
     """0 if the one-drive state ``y`` is finite and within the physical bounds, else 1 + the index of the
     first bad state."""
     for i in range(16):
-        v = y[i]
-        if not math.isfinite(v):
+        if not math.isfinite(y[i]) or abs(y[i]) > _bound(i):
             return i + 1
-        a = abs(v)
-        if i < 4:
-            if a > ANGLE_LIMIT:
-                return i + 1
-        elif i < 8:
-            if a > OMEGA_LIMIT:
-                return i + 1
-        elif i < 12:
-            if a > CURRENT_LIMIT:
-                return i + 1
-        elif i < 14:
-            if a > TORQUE_LIMIT:
-                return i + 1
-        elif i == 15:
-            if a > SPEED_LIMIT:
-                return i + 1
     return 0
 
 
@@ -303,13 +307,23 @@ def vehicle_forces(y, plant, out):
     V = y[DRIVE_BLOCK * n + 1]
     for k in range(n):
         o = DRIVE_BLOCK * k
-        p = plant.drives[k]
-        cs = p.cs
+        cs = plant.cs[k]
         if cs.relaxation_length > 0.0:
             out[k] = y[o + 12] / cs.r_l + y[o + 13] / cs.r_r
         else:
-            Ts_l, Ts_r = _creep_torques(y, o, x, V, p, -1, -1, True)
+            Ts_l, Ts_r = _creep_torques(y, o, x, V, plant.ct[k], cs, (), (), -1, -1, True)
             out[k] = plant.N_scale[k, 0] * Ts_l / cs.r_l + plant.N_scale[k, 1] * Ts_r / cs.r_r
+
+
+@njit
+def _foc_sample(y, ctl):
+    """The one drive's controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
+    the current loop, whose voltage is held until the next sample (the one-sample computation delay)."""
+    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
+    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
+    ctl.hold[0] = ctl.fout[0]
+    ctl.hold[1] = ctl.fout[1]
+    ctl.hold[2] = ctl.fout[2]
 
 
 @njit
@@ -348,7 +362,7 @@ def _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt):
                     ua = ctl.hold[k, 0]
                     ub = ctl.hold[k, 1]
             else:
-                ua, ub = _supply(tj, plant.drives[k].km)
+                ua, ub = _supply(tj, plant.km[k])
             volt[j, k, 0] = ua
             volt[j, k, 1] = ub
 
@@ -371,33 +385,25 @@ def _vehicle_row(out, row, y, plant, ctl):
 
 # -- the kernel factory ----------------------------------------------------------------------------------
 def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
-    """The RK4 kernel of these compile-time constants (:class:`Combination`'s fields; ``VEHICLE``: several
-    drives on one vehicle, whose laws, features and supplies are read per drive at run time).
-
-        status, steps_done, rows_written = rk4(y, t0, h, step0, n_steps, stride, out, row0, plant, ctl)
-
-    advances ``y`` in place by ``n_steps`` steps of size ``h``, the step numbers from ``step0`` (t = t0 + step·h,
-    no accumulated round-off); after every ``stride``-th step writes a row to ``out[row]`` from ``row0``: the 16
-    states (under FOC then the held command), or the vehicle's row (:func:`_vehicle_row`). ``plant`` is a
-    :class:`DrivePlant` or :class:`VehiclePlant`, ``ctl`` a :class:`FocControl`, a :class:`VehicleControl` or
-    None. status 0 is success, else 1 + the index of the state that left the physical range (the vehicle: that
-    is not finite). Nothing is allocated per step.
-
-    ``stamp`` (the package's source stamp) is in the kernel's closure: numba keys its cache index by the
+    """The RK4 kernel (:func:`kernel`) of these compile-time constants: :class:`Combination`'s fields, and
+    ``VEHICLE``, several drives on one vehicle, whose laws, features and supplies are read per drive at run
+    time. ``stamp``, the package's source stamp, is in the kernel's closure: numba keys its cache index by the
     closure's contents, so an edit to any source file compiles the kernel anew (``models.numba_cache``)."""
 
     @njit(cache=True)
     def rk4(y, t0, h, step0, n_steps, stride, out, row0, plant, ctl):
         stamp  # a closure cell: part of numba's cache key
         if VEHICLE:
-            n_drives = len(plant.drives)
+            n_drives = len(plant.drive)
             if y.shape[0] != DRIVE_BLOCK * n_drives + 2:
                 raise ValueError("the vehicle kernel's state has DRIVE_BLOCK entries per drive, then x, V")
             volt = np.empty((3, n_drives, 2))
             forces = np.empty(n_drives)
             fb = np.empty(plant.n_bogie)
-        elif y.shape[0] != N_Y:
-            raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+        else:
+            if y.shape[0] != N_Y:
+                raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+            drive, km, ct, cs, cl, cr = plant
         n = y.shape[0]
         dk = np.empty(n)
         acc = np.empty(n)
@@ -413,13 +419,7 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                 _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt)
             elif FOC:
                 if step % ctl.n_sub == 0:
-                    # the controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
-                    # the current loop, whose voltage is held until the next sample (the one-sample delay)
-                    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
-                    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
-                    ctl.hold[0] = ctl.fout[0]
-                    ctl.hold[1] = ctl.fout[1]
-                    ctl.hold[2] = ctl.fout[2]
+                    _foc_sample(y, ctl)
                 if ctl.use_pwm:  # the inverter's switched voltage, else the averaged inverter's
                     ua0, ub0 = _pwm(t, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
                     ua1, ub1 = _pwm(t + half, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
@@ -428,9 +428,9 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                     ua0 = ua1 = ua2 = ctl.hold[0]
                     ub0 = ub1 = ub2 = ctl.hold[1]
             else:
-                ua0, ub0 = _supply(t, plant.km)
-                ua1, ub1 = _supply(t + half, plant.km)
-                ua2, ub2 = _supply(t + h, plant.km)
+                ua0, ub0 = _supply(t, km)
+                ua1, ub1 = _supply(t + half, km)
+                ua2, ub2 = _supply(t + h, km)
             # the four stages in a loop around one right-hand side: numba copies an inlined function once per
             # call site (four written-out calls compiled 2.6-3.9x longer, measured). acc sums k1 + 2·k2 + 2·k3 +
             # k4 in the order of that expression
@@ -446,7 +446,7 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                         ua, ub = ua2, ub2
                     else:
                         ua, ub = ua1, ub1
-                    _rhs(ua, ub, tmp, dk, plant, KL, KR, PATCH, RELAX, VEH)
+                    _rhs(ua, ub, tmp, dk, drive, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
                 if stage == 0:
                     for i in range(n):
                         acc[i] = dk[i]
@@ -486,7 +486,15 @@ _KERNELS = {}
 
 
 def kernel(combo: Combination):
-    """The one-drive RK4 kernel for ``combo`` (:func:`combination`), made once per process (:func:`_make_kernel`)."""
+    """The one-drive RK4 kernel for ``combo`` (:func:`combination`), made once per process (:func:`_make_kernel`):
+
+        status, steps_done, rows_written = rk4(y, t0, h, step0, n_steps, stride, out, row0, plant, ctl)
+
+    advances ``y`` in place by ``n_steps`` steps of size ``h``, the step numbers from ``step0`` (t = t0 + step·h,
+    no accumulated round-off); after every ``stride``-th step writes a row to ``out[row]`` from ``row0``: the 16
+    states, under FOC then the held command. ``plant`` is the :class:`DrivePlant`, ``ctl`` the
+    :class:`FocControl` or None. status 0 is success, else 1 + the index of the state that left the physical
+    range. Nothing is allocated per step."""
     made = _KERNELS.get(combo)
     if made is None:
         made = _KERNELS[combo] = _make_kernel(*combo, False, numba_cache.source_stamp())
@@ -494,7 +502,9 @@ def kernel(combo: Combination):
 
 
 def vehicle_kernel():
-    """The RK4 kernel of several drives on one vehicle (:func:`_make_kernel` with ``VEHICLE``)."""
+    """The RK4 kernel of several drives on one vehicle: :func:`kernel`'s signature with a :class:`VehiclePlant`
+    and a :class:`VehicleControl`; its output rows are :func:`_vehicle_row`'s, its status 1 + the index of the
+    first state that is not finite."""
     made = _KERNELS.get("vehicle")
     if made is None:
         made = _KERNELS["vehicle"] = _make_kernel(-1, -1, True, False, True, False, True, numba_cache.source_stamp())

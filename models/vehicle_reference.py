@@ -90,8 +90,10 @@ def _plant_and_control(vehicle):
         transfer = np.column_stack([body, bogie])
     else:
         transfer, which = np.zeros((0, 2)), np.zeros(n, dtype=np.int64)
-    plant = VehiclePlant(drives=drives, m_v=float(vehicle.mass), res_a=float(vehicle.resistance_a),
-                         res_b=float(vehicle.resistance_b), res_c=float(vehicle.resistance_c),
+    plant = VehiclePlant(drive=tuple(d.drive for d in drives), km=tuple(d.km for d in drives),
+                         ct=tuple(d.ct for d in drives), cs=tuple(d.cs for d in drives), m_v=float(vehicle.mass),
+                         res_a=float(vehicle.resistance_a), res_b=float(vehicle.resistance_b),
+                         res_c=float(vehicle.resistance_c),
                          v_min=float(axles[0].track.creep_speed_min),
                          N0=np.array([[d.cs.N_l, d.cs.N_r] for d in drives]), transfer=transfer,
                          which=np.asarray(which, dtype=np.int64), n_bogie=len(vehicle.bogies), N_scale=np.ones((n, 2)))
