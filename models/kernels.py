@@ -234,26 +234,28 @@ def _rhs(u_alpha, u_beta, y, dy, d, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VE
     dy[16] = _power(u_alpha, u_beta, y[8], y[9])
 
 
-@njit  # not inlined: the plant holds arrays (see _drive_rhs), and one call per stage costs nothing here
-def _rhs_vehicle(volt, stage_time, y, dy, plant):
+@njit  # not inlined: one call per stage costs nothing beside the drives' work
+def _rhs_vehicle(volt, stage_time, y, dy, drive, km, ct, cs, N_scale, m_v, res_a, res_b, res_c, v_min):
     """dy/dt of the drives on one vehicle: drive k's block ``y[15k:15k+15]`` (:data:`DRIVE_BLOCK`, its energy
-    last), then the vehicle's x, V; ``volt[stage_time, k]`` drive k's stator voltage. The laws come from each
-    drive's table, relaxation per drive; m_v·dV/dt = Σ_k (T_l/r_l + T_r/r_r) − F_res(V)."""
-    n = len(plant.drive)
+    last), then the vehicle's x, V; ``volt[stage_time, k]`` drive k's stator voltage; ``drive`` … ``v_min`` a
+    :class:`VehiclePlant`'s fields (the tuples passed apart: indexing a tuple inside a tuple by the drive cost
+    1.5x the run time, measured). The laws come from each drive's table, relaxation per drive;
+    m_v·dV/dt = Σ_k (T_l/r_l + T_r/r_r) − F_res(V)."""
+    n = len(drive)
     x = y[DRIVE_BLOCK * n]
     V = y[DRIVE_BLOCK * n + 1]
     F = 0.0
     for k in range(n):
         o = DRIVE_BLOCK * k
-        cs = plant.cs[k]
+        csk = cs[k]
         ua = volt[stage_time, k, 0]
         ub = volt[stage_time, k, 1]
-        T_l, T_r = _drive_rhs(ua, ub, y, dy, o, x, V, plant.drive[k], plant.km[k], plant.ct[k], cs, (), (),
-                              plant.N_scale[k, 0], plant.N_scale[k, 1], -1, -1, True, cs.relaxation_length > 0.0, True)
+        T_l, T_r = _drive_rhs(ua, ub, y, dy, o, x, V, drive[k], km[k], ct[k], csk, (), (), N_scale[k, 0],
+                              N_scale[k, 1], -1, -1, True, csk.relaxation_length > 0.0, True)
         dy[o + 14] = _power(ua, ub, y[o + 8], y[o + 9])
-        F += T_l / cs.r_l + T_r / cs.r_r
+        F += T_l / csk.r_l + T_r / csk.r_r
     dy[DRIVE_BLOCK * n] = V
-    dy[DRIVE_BLOCK * n + 1] = (F - _resistance(V, plant.res_a, plant.res_b, plant.res_c, plant.v_min)) / plant.m_v
+    dy[DRIVE_BLOCK * n + 1] = (F - _resistance(V, res_a, res_b, res_c, v_min)) / m_v
 
 
 @njit
@@ -300,69 +302,66 @@ def _check_finite(y):
 
 
 @njit
-def vehicle_forces(y, plant, out):
-    """Each drive's tractive force Σ T_i/r_i [N] at the vehicle state ``y`` into ``out``."""
+def vehicle_forces(y, ct, cs, N_scale, out):
+    """Each drive's tractive force Σ T_i/r_i [N] at the vehicle state ``y`` into ``out`` (``ct``, ``cs``,
+    ``N_scale``: the :class:`VehiclePlant`'s)."""
     n = out.shape[0]
     x = y[DRIVE_BLOCK * n]
     V = y[DRIVE_BLOCK * n + 1]
     for k in range(n):
         o = DRIVE_BLOCK * k
-        cs = plant.cs[k]
-        if cs.relaxation_length > 0.0:
-            out[k] = y[o + 12] / cs.r_l + y[o + 13] / cs.r_r
+        csk = cs[k]
+        if csk.relaxation_length > 0.0:
+            out[k] = y[o + 12] / csk.r_l + y[o + 13] / csk.r_r
         else:
-            Ts_l, Ts_r = _creep_torques(y, o, x, V, plant.ct[k], cs, (), (), -1, -1, True)
-            out[k] = plant.N_scale[k, 0] * Ts_l / cs.r_l + plant.N_scale[k, 1] * Ts_r / cs.r_r
+            Ts_l, Ts_r = _creep_torques(y, o, x, V, ct[k], csk, (), (), -1, -1, True)
+            out[k] = N_scale[k, 0] * Ts_l / csk.r_l + N_scale[k, 1] * Ts_r / csk.r_r
 
 
 @njit
-def _foc_sample(y, ctl):
-    """The one drive's controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
-    the current loop, whose voltage is held until the next sample (the one-sample computation delay)."""
-    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
-    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
-    ctl.hold[0] = ctl.fout[0]
-    ctl.hold[1] = ctl.fout[1]
-    ctl.hold[2] = ctl.fout[2]
-
-
-@njit
-def _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt):
-    """What the vehicle's drives hold over the step from ``t``: the wheel loads from the tractive forces at the
-    step's start (at the loads of the step before; as the Exudyn model's transfer function), each FOC drive's
-    sample, and each drive's stator voltage at the three stage times into ``volt`` (3, n, 2)."""
+def _transfer_loads(y, ct, cs, N_scale, N0, transfer, which, forces, fb):
+    """The wheel loads (``N_scale``, over the static ``N0``) from the tractive forces at the step's start, at the
+    loads of the step before, held over the step (as the Exudyn model's transfer function)."""
     n = forces.shape[0]
-    if plant.transfer.shape[0] > 0:
-        vehicle_forces(y, plant, forces)
-        F = 0.0
-        for b in range(plant.n_bogie):
-            fb[b] = 0.0
-        for k in range(n):
-            F += forces[k]
-            fb[plant.which[k]] += forces[k]
-        for k in range(n):
-            dQ = plant.transfer[k, 0] * F + plant.transfer[k, 1] * fb[plant.which[k]]
-            plant.N_scale[k, 0] = (plant.N0[k, 0] + 0.5 * dQ) / plant.N0[k, 0]
-            plant.N_scale[k, 1] = (plant.N0[k, 1] + 0.5 * dQ) / plant.N0[k, 1]
+    vehicle_forces(y, ct, cs, N_scale, forces)
+    F = 0.0
+    for b in range(fb.shape[0]):
+        fb[b] = 0.0
     for k in range(n):
-        if ctl.foc[k] and step % ctl.n_sub[k] == 0:
+        F += forces[k]
+        fb[which[k]] += forces[k]
+    for k in range(n):
+        dQ = transfer[k, 0] * F + transfer[k, 1] * fb[which[k]]
+        N_scale[k, 0] = (N0[k, 0] + 0.5 * dQ) / N0[k, 0]
+        N_scale[k, 1] = (N0[k, 1] + 0.5 * dQ) / N0[k, 1]
+
+
+@njit
+def _vehicle_control(step, t, h, y, km, foc, n_sub, chi, cps, fstates, fouts, tps, tstates, touts, hold, use_pwm,
+                     u_dc, f_sw, volt):
+    """Each FOC drive's sample at the step's start, then each drive's stator voltage at the three stage times
+    into ``volt`` (3, n, 2): the line (Eq. 5), or the held command (with PWM the inverter's switched voltage).
+    The arguments after ``km`` are a :class:`VehicleControl`'s fields."""
+    n = foc.shape[0]
+    for k in range(n):
+        if foc[k] and step % n_sub[k] == 0:
             o = DRIVE_BLOCK * k
-            _traction(ctl.tstates[k], ctl.tps[k], ctl.chi[k] * y[o + 4], y[DRIVE_BLOCK * n + 1], ctl.touts[k])
-            _foc(ctl.fstates[k], ctl.cps[k], y[o + 8], y[o + 9], y[o + 4], ctl.touts[k, 0], ctl.fouts[k])
-            ctl.hold[k, 0] = ctl.fouts[k, 0]
-            ctl.hold[k, 1] = ctl.fouts[k, 1]
-            ctl.hold[k, 2] = ctl.fouts[k, 2]
+            _traction(tstates[k], tps[k], chi[k] * y[o + 4], y[DRIVE_BLOCK * n + 1], touts[k])
+            _foc(fstates[k], cps[k], y[o + 8], y[o + 9], y[o + 4], touts[k, 0], fouts[k])
+            hold[k, 0] = fouts[k, 0]
+            hold[k, 1] = fouts[k, 1]
+            hold[k, 2] = fouts[k, 2]
     for j in range(3):
         tj = t if j == 0 else (t + 0.5 * h if j == 1 else t + h)  # the stage times
         for k in range(n):
-            if ctl.foc[k]:
-                if ctl.use_pwm[k]:
-                    ua, ub = _pwm(tj, ctl.hold[k, 0], ctl.hold[k, 1], ctl.u_dc[k], ctl.f_sw[k])
+            if foc[k]:
+                if use_pwm[k]:
+                    ua, ub = _pwm(tj, hold[k, 0], hold[k, 1], u_dc[k], f_sw[k])
                 else:
-                    ua = ctl.hold[k, 0]
-                    ub = ctl.hold[k, 1]
+                    ua = hold[k, 0]
+                    ub = hold[k, 1]
             else:
-                ua, ub = _supply(tj, plant.km[k])
+                ua, ub = _supply(tj, km[k])
             volt[j, k, 0] = ua
             volt[j, k, 1] = ub
 
@@ -416,7 +415,11 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
             t = t0 + step * h
             # the stator voltage at the three distinct stage times, computed once each
             if VEHICLE:
-                _vehicle_step_start(step, t, h, y, plant, ctl, forces, fb, volt)
+                if plant.transfer.shape[0] > 0:
+                    _transfer_loads(y, plant.ct, plant.cs, plant.N_scale, plant.N0, plant.transfer, plant.which,
+                                    forces, fb)
+                _vehicle_control(step, t, h, y, plant.km, ctl.foc, ctl.n_sub, ctl.chi, ctl.cps, ctl.fstates, ctl.fouts,
+                                 ctl.tps, ctl.tstates, ctl.touts, ctl.hold, ctl.use_pwm, ctl.u_dc, ctl.f_sw, volt)
             elif FOC:
                 if step % ctl.n_sub == 0:
                     _foc_sample(y, ctl)
@@ -438,7 +441,9 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                 tmp[i] = y[i]
             for stage in range(4):
                 if VEHICLE:
-                    _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant)
+                    _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive, plant.km,
+                                 plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a, plant.res_b, plant.res_c,
+                                 plant.v_min)
                 else:
                     if stage == 0:
                         ua, ub = ua0, ub0
