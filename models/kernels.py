@@ -367,6 +367,17 @@ def _vehicle_control(step, t, h, y, km, foc, n_sub, chi, cps, fstates, fouts, tp
 
 
 @njit
+def _foc_sample(y, ctl):
+    """The one drive's controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
+    the current loop, whose voltage is held until the next sample (the one-sample computation delay)."""
+    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
+    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
+    ctl.hold[0] = ctl.fout[0]
+    ctl.hold[1] = ctl.fout[1]
+    ctl.hold[2] = ctl.fout[2]
+
+
+@njit
 def _vehicle_row(out, row, y, plant, ctl):
     """Output row ``row`` of the vehicle kernel: the state, each drive's wheel-load scales, each drive's held
     command."""
