@@ -147,19 +147,6 @@ def combination(params, ct=None) -> Combination:
 
 
 # -- the right-hand side -------------------------------------------------------------------------------
-@njit(inline="always")
-def _creep_torques(y, o, x, V, ct, cs, cl, cr, KL, KR, PATCH):
-    """The law's creep torques r·μ(s, w)·N of the drive whose block starts at ``y[o]``: the law kinds ``KL``,
-    ``KR`` with the plant's coefficients, or with ``PATCH`` the law under each wheel at ``x`` from the table."""
-    if PATCH:
-        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-        return (_wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[o + 6], V, ct),
-                _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[o + 7], V, ct))
-    return (_law_creep_torque(KL, cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min),
-            _law_creep_torque(KR, cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min))
-
-
 @njit(inline="always")  # inlined: the compile-time flags fold away, the constants stay in registers
 def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, d, km, ct, cs, cl, cr, N_scale_l, N_scale_r, KL, KR, PATCH, RELAX,
                SCALED):
@@ -169,7 +156,16 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, d, km, ct, cs, cl, cr, N_scale_l
     (T_l, T_r) on the wheels. ``d, km, ct, cs, cl, cr`` are a :class:`DrivePlant`'s fields, passed one by one:
     a tuple that holds arrays (the tables), passed whole to an inlined function, is reference-counted at every
     stage (3.7x the run time, measured)."""
-    Ts_l, Ts_r = _creep_torques(y, o, x, V, ct, cs, cl, cr, KL, KR, PATCH)
+    # the law's creep torques r·μ(s, w)·N: the law kinds KL, KR, or with PATCH the law under each wheel at x from
+    # the table (written here, not in a helper: each level of inlined functions cost compile time, measured)
+    if PATCH:
+        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
+        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
+        Ts_l = _wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[o + 6], V, ct)
+        Ts_r = _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[o + 7], V, ct)
+    else:
+        Ts_l = _law_creep_torque(KL, cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min)
+        Ts_r = _law_creep_torque(KR, cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min)
     if SCALED:
         Ts_l = N_scale_l * Ts_l
         Ts_r = N_scale_r * Ts_r
@@ -314,8 +310,11 @@ def vehicle_forces(y, ct, cs, N_scale, out):
         if csk.relaxation_length > 0.0:
             out[k] = y[o + 12] / csk.r_l + y[o + 13] / csk.r_r
         else:
-            Ts_l, Ts_r = _creep_torques(y, o, x, V, ct[k], csk, (), (), -1, -1, True)
-            out[k] = N_scale[k, 0] * Ts_l / csk.r_l + N_scale[k, 1] * Ts_r / csk.r_r
+            ctk = ct[k]
+            law_l = _law_at(x, ctk.law_l, ctk.seg_start, ctk.seg_end, ctk.seg_law_l)
+            law_r = _law_at(x, ctk.law_r, ctk.seg_start, ctk.seg_end, ctk.seg_law_r)
+            out[k] = (N_scale[k, 0] * _wheel_creep_torque(law_l, csk.r_l, csk.N_l, y[o + 6], V, ctk) / csk.r_l
+                      + N_scale[k, 1] * _wheel_creep_torque(law_r, csk.r_r, csk.N_r, y[o + 7], V, ctk) / csk.r_r)
 
 
 @njit
