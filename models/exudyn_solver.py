@@ -10,8 +10,9 @@ import numpy as np
 
 import exudyn as exu
 
-from .exudyn_drive import (_Diverged, _states, add_drive, add_vehicle_mass, sensor_data, settings_for,
-                           timeseries_from_sensors)
+from .exudyn_drive import add_drive, add_vehicle_mass, sensor_data, settings_for, timeseries_from_sensors
+from .exudyn_drive.motor import _Diverged
+from .exudyn_drive.sensors import _states
 from .results import STATE_LIMITS, Progress, SimulationDiverged, SimulationResult, run_steps
 from .timeseries import STATES, TimeSeries
 

@@ -245,7 +245,7 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
     from .exudyn_drive import add_drive, add_vehicle_mass, drive_tractive_force
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"add_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters (load_vehicle_config)")
-    from .exudyn_drive import _drive_name
+    from .exudyn_drive.items import _drive_name
     for i in range(vehicle.n_axles):  # every name checked before anything is added
         _drive_name(mbs, f"axle{i + 1}")
     base = vehicle.axles[0]
@@ -347,7 +347,7 @@ def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4"):
     mbs.Assemble()
     n_steps, stride = run_steps(vehicle.axles[0])
     ss = solver_settings(items.drives, solver, stride * sim.h)
-    from .exudyn_drive import _states, sensor_data
+    from .exudyn_drive.sensors import _states, sensor_data
     from .exudyn_solver import CHUNK_SECONDS, _first_bad_row
     chunk = max(stride, (int(round(CHUNK_SECONDS / sim.h)) // stride) * stride)
     pieces = []

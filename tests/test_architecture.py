@@ -24,33 +24,71 @@ def _modules():
     return out
 
 
-def _imports(name, path, known):
+def _from_stem(node, package):
+    """The absolute name of an ``ImportFrom``'s ``from`` part; a relative one counts from ``package``, the
+    package that holds the importing module (``..contact`` in ``models.exudyn_drive.builder`` is
+    ``models.contact``)."""
+    if not node.level:
+        return node.module or ""
+    base = package.split(".")
+    base = base[:len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _is_package(path):
+    return path.name == "__init__.py"
+
+
+def _resolve(target, known):
+    # a name that is a module, else the package that holds it
+    while target and target not in known:
+        target = target.rpartition(".")[0]
+    return target or None
+
+
+def _target(stem, name, known, exports):
+    """The project module that ``from stem import name`` depends on: the module ``stem.name``; for a name a
+    package's ``__init__`` takes from one of its modules, that module (``from models.exudyn_drive import
+    add_drive`` runs ``models.exudyn_drive.builder``: a cycle through a package's re-exports is a cycle);
+    else the module or package ``stem``."""
+    if f"{stem}.{name}" in known:
+        return f"{stem}.{name}"
+    hit = _resolve(stem, known)
+    if hit == stem and _is_package(known[hit]):
+        return _exports(hit, known, exports).get(name, hit)
+    return hit
+
+
+def _exports(package, known, exports):
+    """{name: module} of the names the ``__init__`` of ``package`` imports from the project's modules."""
+    if package not in exports:
+        exports[package] = {}  # an __init__ importing from its own package finds nothing yet, and stops
+        found = {}
+        for node in ast.walk(ast.parse(known[package].read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                stem = _from_stem(node, package)
+                for alias in node.names:
+                    module = _target(stem, alias.name, known, exports)
+                    if module and module != package:
+                        found[alias.asname or alias.name] = module
+        exports[package] = found
+    return exports[package]
+
+
+def _imports(name, path, known, exports):
     """Project modules that ``name`` imports anywhere in its source."""
-    is_pkg = path.name == "__init__.py"
-    package = name if is_pkg else name.rpartition(".")[0]
+    package = name if _is_package(path) else name.rpartition(".")[0]
     found = set()
-
-    def resolve(target):
-        # a name that is a module, else the package that holds it
-        while target and target not in known:
-            target = target.rpartition(".")[0]
-        return target or None
-
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             for alias in node.names:
-                hit = resolve(alias.name)
+                hit = _resolve(alias.name, known)
                 if hit:
                     found.add(hit)
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[:len(base) - (node.level - 1)]
-                stem = ".".join(base + ([node.module] if node.module else []))
-            else:
-                stem = node.module or ""
+            stem = _from_stem(node, package)
             for alias in node.names:
-                hit = resolve(f"{stem}.{alias.name}") if f"{stem}.{alias.name}" in known else resolve(stem)
+                hit = _target(stem, alias.name, known, exports)
                 if hit:
                     found.add(hit)
     found.discard(name)
@@ -59,7 +97,8 @@ def _imports(name, path, known):
 
 def _graph():
     known = _modules()
-    return {name: _imports(name, path, known) for name, path in known.items()}
+    exports = {}
+    return {name: _imports(name, path, known, exports) for name, path in known.items()}
 
 
 def _layer(name):
@@ -77,6 +116,19 @@ def test_the_graph_sees_the_modules_it_should():
     assert "models.analysis.stability" in graph and "electric.motor" in graph
     assert "models.steady_state" in graph["models.analysis.stability"]
     assert "electric.motor" in graph["models.compiled"]
+    # a package's modules, their relative imports one level deeper (``..contact``) and their siblings
+    builder = graph["models.exudyn_drive.builder"]
+    assert {"models.initial", "models.exudyn_drive.contact", "models.exudyn_drive.motor"} <= builder
+    assert "models.contact" in graph["models.exudyn_drive.contact"]
+
+
+def test_a_name_imported_from_a_package_counts_as_its_module():
+    """``from .exudyn_drive import add_drive`` depends on the module that defines it, so that a cycle
+    through a package's re-exports is still a cycle; ``from electric import foc_step`` likewise."""
+    graph = _graph()
+    assert {"models.exudyn_drive.builder", "models.exudyn_drive.linearization"} <= graph["models.vehicle"]
+    assert "models.exudyn_drive.sensors" in graph["models.exudyn_solver"]
+    assert "electric.foc" in graph["models.exudyn_drive.controller"]
 
 
 def test_no_import_cycles():

@@ -1,0 +1,294 @@
+"""The wheel–rail contact of a drive, Eqs. (2)–(4), as Exudyn items, and the vehicle it pushes.
+
+:func:`_add_contact` builds the creep torques r·μ(s)·N of both wheels as one ``ObjectGenericODE2`` over
+the wheel nodes, the creep node (with relaxation) and the vehicle node (if any), in steps: the object's
+coordinates (:func:`_contact_coordinates`), the force function's form, the wheel loads (constant, or
+named symbolic reals set before each step), then the force function itself, symbolic
+(:func:`_symbolic_contact_force`, evaluated in C++) or Python (:func:`_python_contact_force`).
+:func:`symbolic_mu` is a law's μ(s, w) as an Exudyn symbolic expression. :func:`add_vehicle_mass` adds a
+vehicle of translational mass with its running resistance, for ``add_drive(vehicle_node=)``."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+import exudyn as exu
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, NodeGenericODE2, ObjectConnectorCoordinateSpringDamper,
+                                  ObjectGenericODE2, ObjectMass1D)
+
+from ..adhesion import KIND_EQ4
+from ..contact import WheelLaws, contact_tables, creep_speed, regularized_mu
+from .controller import add_prestep
+from .items import _item_names, rail_ground
+
+esym = exu.symbolic
+CREEP_FUNCTIONS = ("symbolic", "python")
+#: The largest coordinate vector a symbolic ObjectGenericODE2 function can index in Exudyn 1.13.6 (8 or more
+#: entries crash the process on the first index).
+SYMBOLIC_MAX_COORDINATES = 7
+
+
+def _add_contact(mbs, params, items, vehicle, creep_function, y0, N_spec=None):
+    """The wheel–rail contact of both wheels (``models.contact``) as one ``ObjectGenericODE2`` over the
+    wheel nodes, a ``NodeGenericODE2`` of two creep coordinates whose velocities are the creep torques
+    (with relaxation: (L/V̄)·dT/dt + T = T*, the lag as a first-order equation on those velocities, mass
+    1), and the vehicle node (if any). Its force function is the adhesion law of each wheel at the
+    vehicle's position — a symbolic user function evaluated in C++, or Python. It applies −T_i to each
+    wheel and Σ T_i/r_i to the vehicle. With a constant V the position is V·t. A named symbolic real
+    ``<name>.contact_on`` multiplies every force, so that a linearization can leave the contact out.
+
+    The wheel and vehicle nodes may have several coordinates (a rigid body): the object's coordinate
+    vector is the concatenation of its nodes' coordinates, and the force function reads and drives only
+    the chosen coordinate of each (its offset in that vector)."""
+    ct = contact_tables(params)
+    relax = ct.relaxation_length > 0.0
+    rows = _contact_coordinates(mbs, items, vehicle, relax, y0)
+    n = rows.size
+    mass = np.zeros((n, n))
+    if relax:
+        mass[rows.creep, rows.creep] = mass[rows.creep + 1, rows.creep + 1] = 1.0
+    N = (ct.N_l, ct.N_r) if N_spec is None or callable(N_spec) else N_spec
+    items.N_static = (float(N[0]), float(N[1]))
+    laws = WheelLaws(params)
+    creep_function = _creep_function_form(items, creep_function, n)
+    on = esym.Real(items.name + ".contact_on", 1.0) if creep_function == "symbolic" else [1.0]
+    items.contact_switch = on
+    if callable(N_spec):
+        N = _wheel_loads_per_step(mbs, items, N_spec, N, creep_function)
+    if creep_function == "symbolic":
+        uf = _symbolic_contact_force(mbs, items, rows, ct, laws, N, on, params.V)
+    else:
+        uf = _python_contact_force(rows, ct, laws, N, on, params.V)
+    items.objects["contact"] = mbs.AddObject(ObjectGenericODE2(nodeNumbers=rows.nodes, massMatrix=mass,
+                                                               forceUserFunction=uf, name=items.name + ".contact"))
+
+
+@dataclass
+class _ContactRows:
+    """Where the contact's force function reads and drives: its nodes, and the index in its coordinate
+    vector of each wheel's angle, of the first creep coordinate (``None`` without relaxation) and of the
+    vehicle's position (``None`` at a constant V); ``size`` the vector's length."""
+
+    nodes: list
+    wheel: list
+    creep: int | None
+    vehicle: int | None
+    size: int
+
+
+def _contact_coordinates(mbs, items, vehicle, relax, y0) -> _ContactRows:
+    """The contact object's nodes and coordinate rows; adds the creep node (with relaxation), its
+    velocities the creep torques starting at y0[12:14]."""
+    nodes, offsets = [], []
+    size = 0
+
+    def add(node, coord, n):
+        nonlocal size
+        for j, nd in enumerate(nodes):  # a node already in the list (both wheels or the vehicle on one body)
+            if int(nd) == int(node):
+                return offsets[j] + coord
+        nodes.append(node)
+        offsets.append(size)
+        size += n
+        return offsets[-1] + coord
+
+    i_wheel = []
+    for part in ("wheel_l", "wheel_r"):
+        node = items.nodes[part]
+        n_coord = len(mbs.GetNode(node)["referenceCoordinates"])
+        i_wheel.append(add(node, items.wheel_coordinates[part], n_coord))
+    i_creep = None
+    if relax:
+        items.nodes["creep"] = mbs.AddNode(NodeGenericODE2(
+            referenceCoordinates=[0.0, 0.0], initialCoordinates=[0.0, 0.0], initialCoordinates_t=[y0[12], y0[13]],
+            numberOfODE2Coordinates=2, name=items.name + ".creep"))
+        i_creep = add(items.nodes["creep"], 0, 2)
+    i_veh = add(*vehicle) if vehicle is not None else None
+    return _ContactRows(nodes=nodes, wheel=i_wheel, creep=i_creep, vehicle=i_veh, size=size)
+
+
+def _creep_function_form(items, creep_function, n):
+    """The force function's form as built: the one asked for, but Python over more coordinates than a
+    symbolic vector can hold (said in ``items.notes``)."""
+    if creep_function == "symbolic" and n > SYMBOLIC_MAX_COORDINATES:
+        # Exudyn 1.13.6 crashes (free(): invalid pointer) on indexing a symbolic vector of 8 or more entries:
+        # the contact over rigid-body nodes (6 coordinates each) takes the Python force function
+        creep_function = "python"
+        items.notes.append(f"the contact spans {n} coordinates (multi-coordinate nodes): its force function is "
+                           f"Python, as Exudyn's symbolic vectors hold at most {SYMBOLIC_MAX_COORDINATES} entries")
+    items.creep_function = creep_function
+    return creep_function
+
+
+def _wheel_loads_per_step(mbs, items, N_spec, N, creep_function):
+    """The wheel loads of a normal-force function ``N_spec(mbs, t)``, evaluated at the start of every step
+    (a pre-step function) and held over it: named symbolic reals for the symbolic force function, a list
+    for the Python one, both starting at the static loads ``N``. Returns them."""
+    if creep_function == "symbolic":
+        reals = [esym.Real(items.name + ".N_l", N[0]), esym.Real(items.name + ".N_r", N[1])]
+        setter = reals
+    else:
+        reals = [N[0], N[1]]
+        setter = None
+    items.normal_force = reals
+
+    def update_load(mbs, t):
+        N_l, N_r = N_spec(mbs, t)
+        items.N_now = (float(N_l), float(N_r))
+        items.N_log.append((t, items.N_now[0], items.N_now[1]))
+        if setter is not None:
+            setter[0].SetValue(float(N_l))
+            setter[1].SetValue(float(N_r))
+        else:
+            reals[0], reals[1] = float(N_l), float(N_r)
+    add_prestep(mbs, update_load)
+    items.N_now = (float(N[0]), float(N[1]))  # the static loads until the first step
+    return reals
+
+
+def _symbolic_contact_force(mbs, items, rows, ct, laws, N, on, V0):
+    """The contact's force function as an Exudyn symbolic user function (evaluated in C++; kept alive in
+    ``items.symbolic``): the wheels' creep torques T_i (the laws' T* or, with relaxation, the creep node's
+    velocities, driven towards T*), −T_i on each wheel and Σ T_i/r_i on the vehicle."""
+    n, iw, ic, i_veh = rows.size, rows.wheel, rows.creep, rows.vehicle
+    relax = ct.relaxation_length > 0.0
+    r = (ct.r_l, ct.r_r)
+    L, s_r, v_min = ct.relaxation_length, ct.s_reg, ct.v_min
+
+    def contact_force(mbs, t, itemNumber, q, q_t):
+        q.SetVector([0.0] * n)  # the recorder creates the argument vectors empty: give them their size
+        q_t.SetVector([0.0] * n)
+        if i_veh is not None:
+            x, V = q[i_veh], q_t[i_veh]
+            V_reg = esym.max(esym.abs(V), v_min)
+        else:
+            x, V, V_reg = V0 * t, V0, max(abs(V0), v_min)
+        f = [0.0] * n
+        T = []
+        for j, side in enumerate(("l", "r")):
+            w = r[j] * q_t[iw[j]] - V
+            s = w / V_reg
+            T_star = (r[j] * N[j]) * _symbolic_wheel_mu(laws, side, x, s, w, s_r, V_reg)
+            if relax:
+                T.append(q_t[ic + j])
+                f[ic + j] = on * ((V_reg / L) * (T_star - q_t[ic + j]))
+            else:
+                T.append(T_star)
+            f[iw[j]] = on * (-T[j])
+        if i_veh is not None and not relax:
+            # T[j] is the law's whole expression tree, needed on the wheel and on the vehicle rows; Exudyn's
+            # symbolic trees share no subexpressions, so written twice it is evaluated twice. As the
+            # product of a constant matrix and the vector (T_l, T_r) it is evaluated once per call.
+            B = np.zeros((n, 2))
+            for j in range(2):
+                B[iw[j], j] = -1.0
+                B[i_veh, j] = 1.0 / r[j]
+            return esym.Matrix(B.tolist()) * esym.Vector([on * T[0], on * T[1]])
+        if i_veh is not None:
+            f[i_veh] = on * (T[0] / r[0] + T[1] / r[1])
+        return f
+    uf = CreateSymbolicUserFunction(mbs, contact_force, "forceUserFunction", itemTypeName="ObjectGenericODE2")
+    items.symbolic.append(uf)
+    return uf
+
+
+def _python_contact_force(rows, ct, laws, N, on, V0):
+    """The contact's force function in Python (the same torques as :func:`_symbolic_contact_force`, with
+    ``models.contact.regularized_mu``); ``on`` and ``N`` are lists, so that they can change between calls."""
+    n, iw, ic, i_veh = rows.size, rows.wheel, rows.creep, rows.vehicle
+    relax = ct.relaxation_length > 0.0
+    r = (ct.r_l, ct.r_r)
+    L, s_r, v_min = ct.relaxation_length, ct.s_reg, ct.v_min
+
+    def uf(mbs, t, itemNumber, q, q_t):
+        if i_veh is not None:
+            x, V = q[i_veh], q_t[i_veh]
+        else:
+            x, V = V0 * t, V0
+        V_reg = creep_speed(V, v_min)
+        f = [0.0] * n
+        T = [0.0, 0.0]
+        for j, side in enumerate(("l", "r")):
+            law = laws.at(side, x)
+            w = r[j] * q_t[iw[j]] - V
+            T_star = r[j] * N[j] * regularized_mu(law.kind, w / V_reg, w, law.coefficients, s_r, V_reg)
+            if relax:
+                T[j] = q_t[ic + j]
+                f[ic + j] = on[0] * (V_reg / L) * (T_star - T[j])
+            else:
+                T[j] = T_star
+            f[iw[j]] += -on[0] * T[j]
+        if i_veh is not None:
+            f[i_veh] += on[0] * (T[0] / r[0] + T[1] / r[1])
+        return f
+    return uf
+
+
+def symbolic_mu(law, s, w):
+    """μ(s, w) of ``law`` as an Exudyn symbolic expression of the symbolic reals ``s`` and ``w``; the
+    same formulas as ``models.adhesion.eq4_mu`` / ``polach_mu`` (tests/test_exudyn.py checks them
+    against each other)."""
+    x = esym.abs(s)
+    c = law.coefficients
+    if law.kind == KIND_EQ4:
+        a, b_c, d, e, f = c
+        mu = 0.3 * (a + esym.exp(-x) + 0.5 * esym.tanh(b_c * x) + d * esym.atan(e * x) + esym.exp(f * x))
+    else:
+        mu0, A, B, kA, kS, stiffness = c
+        mu_w = mu0 * ((1.0 - A) * esym.exp(-B * esym.abs(w)) + A)
+        eps = stiffness * x / mu_w
+        ka_eps = kA * eps
+        mu = (2.0 / math.pi) * mu_w * (ka_eps / (1.0 + ka_eps * ka_eps) + esym.atan(kS * eps))
+    return esym.IfThenElse(s < 0.0, -mu, mu)
+
+
+def _symbolic_wheel_mu(laws, side, x, s, w, s_r, V_reg):
+    """μ of wheel ``side`` as a symbolic expression: its law, or a patch's where the wheel is on it, each
+    made linear through zero below ``s_r`` (``models.contact.regularized_mu``, ``wheel_law``)."""
+    def reg(law):
+        mu = symbolic_mu(law, s, w)
+        if s_r > 0.0:
+            mu_r = symbolic_mu(law, s_r + 0.0 * s, s_r * V_reg + 0.0 * s) if law.kind != KIND_EQ4 \
+                else law.mu(s_r, 0.0)
+            mu = esym.IfThenElse(esym.abs(s) < s_r, mu_r * (s / s_r), mu)
+        return mu
+    expr = reg(laws.laws[laws.law_l if side == "l" else laws.law_r])
+    for start, end, l_idx, r_idx in laws.patches:
+        j = l_idx if side == "l" else r_idx
+        if j >= 0:
+            expr = esym.IfThenElse(x < start, expr, esym.IfThenElse(x < end, reg(laws.laws[j]), expr))
+    return expr
+
+
+def add_vehicle_mass(mbs, params, name="vehicle"):
+    """A vehicle of ``params.vehicle`` (mass, Davis running resistance, ``models.contact``) as a
+    ``Node1D`` + ``ObjectMass1D``; its resistance is a coordinate spring-damper from a ground coordinate
+    to that node whose force function F_res(V) is symbolic (evaluated in C++). Starts at x = 0 with the
+    speed ``params.V``. Returns (node, resistance object, user function); pass the node as
+    ``add_drive(vehicle_node=)``."""
+    v, t = params.vehicle, params.track
+    clash = sorted({name, name + "_resistance"} & _item_names(mbs))
+    if clash:
+        raise ValueError(f"add_vehicle_mass(name={name!r}): the system already has items named {', '.join(clash)}; "
+                         f"give the vehicle another name")
+    node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                              initialVelocities=[params.V], name=name))
+    mbs.AddObject(ObjectMass1D(nodeNumber=node, mass=v.mass, name=name))
+    a, b, c, v_min = float(v.resistance_a), float(v.resistance_b), float(v.resistance_c), float(t.creep_speed_min)
+    ground = rail_ground(mbs)
+    m_ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    m_vehicle = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+
+    def resistance(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        """+F_res(V): the connector applies it as −F_res to the vehicle; velocity = V."""
+        sat = esym.min(esym.max(velocity / v_min, -1.0), 1.0)
+        return a * sat + b * velocity + c * velocity * esym.abs(velocity)
+    uf = CreateSymbolicUserFunction(mbs, resistance, "springForceUserFunction",
+                                    itemTypeName="ObjectConnectorCoordinateSpringDamper")
+    obj = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[m_ground, m_vehicle], stiffness=0.0, damping=0.0, springForceUserFunction=uf,
+        name=name + "_resistance"))
+    return node, obj, uf

@@ -1,0 +1,88 @@
+"""The assembled system at its current state: Exudyn's linearization of the drive reduced to its four
+mechanical coordinates (φ1, φ2, φ3, φ4), the settings that make that linearization exact, and the drive's
+tractive force (for the vehicle's load transfer). Nothing here adds an item."""
+from __future__ import annotations
+
+import numpy as np
+
+import exudyn as exu
+import exudyn.solver  # noqa: F401  (attaches ComputeLinearizedSystem, ... to MainSystem)
+
+from ..contact import contact_tables
+from .items import _coordinate
+
+OVT = exu.OutputVariableType
+
+
+def reduction_matrix(mbs, items, chi, size):
+    """T with q_ODE2 = T·(φ1, φ2, φ3, φ4) on the drive's mechanical coordinates (rows of other ODE2
+    coordinates, such as the motor's charges, are zero). ``size`` is the system's number of ODE2
+    coordinates; the system must be assembled."""
+    T = np.zeros((size, 4))
+    for node, col, factor in ((items.nodes["rotor"], 0, 1.0), (items.nodes["pinion"], 1, 1.0),
+                              (items.nodes["gear"], 1, chi), (items.nodes["wheel_l"], 2, 1.0),
+                              (items.nodes["wheel_r"], 3, 1.0)):
+        if node is not None:
+            part = {2: "wheel_l", 3: "wheel_r"}.get(col) if node in (items.nodes["wheel_l"], items.nodes["wheel_r"]) else None
+            T[mbs.GetNodeODE2Index(node) + (items.wheel_coordinates.get(part, 0) if part else 0), col] = factor
+    return T
+
+
+def settings_for(items):
+    """Simulation settings that make Exudyn's own linearization of these drives exact: the Ext
+    spring-damper's analytic Jacobian ignores its factors, so the reduced form needs numerical
+    differentiation of connectors. ``items``: a ``DriveItems``, a list of them, or ``VehicleItems``."""
+    drives = getattr(items, "drives", None) or (items if isinstance(items, (list, tuple)) else [items])
+    ss = exu.SimulationSettings()
+    if any(d.gear == "reduced" for d in drives):
+        ss.staticSolver.newton.numericalDifferentiation.forODE2Connectors = True
+        ss.timeIntegration.newton.numericalDifferentiation.forODE2Connectors = True
+    return ss
+
+
+def drive_tractive_force(mbs, items):
+    """The drive's tractive force Σ T_i/r_i [N] at the system's current state (creep torques from the
+    creep node with relaxation, else from the laws at the current wheel loads)."""
+    ct = items.tables
+    if ct is None:
+        ct = items.tables = contact_tables(items.params)
+    get = mbs.GetNodeOutput
+    if "creep" in items.nodes:
+        T = get(items.nodes["creep"], OVT.Coordinates_t)
+        return float(T[0]) / ct.r_l + float(T[1]) / ct.r_r
+    from ..compiled import creep_torque_vector
+    if items.vehicle is not None:
+        node, coord, _ = items.vehicle
+        x = _coordinate(get(node, OVT.Coordinates), coord)
+        V = _coordinate(get(node, OVT.Coordinates_t), coord)
+    else:
+        t = mbs.systemData.GetTime()
+        V = items.params.V
+        x = V * t
+    F = 0.0
+    for side, part, r, N0 in ((0, "wheel_l", ct.r_l, ct.N_l), (1, "wheel_r", ct.r_r, ct.N_r)):
+        w = _coordinate(get(items.nodes[part], OVT.Coordinates_t), items.wheel_coordinates.get(part, 0))
+        T = float(creep_torque_vector(side, np.array([w]), np.array([V]), np.array([x]), ct)[0])
+        N = items.N_now[side] if items.N_now is not None else N0
+        F += T * (N / N0) / r
+    return F
+
+
+def linearized_mechanics(mbs, items, params, include_creep=False):
+    """Exudyn's mass, stiffness and damping matrices of the drive (``ComputeLinearizedSystem``),
+    reduced to (φ1, φ2, φ3, φ4), at the system's current state.
+
+    With ``include_creep=False`` the contact's forces are switched off for the linearization (and back on),
+    so the result is the drivetrain of Eq. (1) alone. With ``include_creep=True`` the damping matrix also
+    holds the creep's slope, r²·N/V·dμ/ds on each wheel's diagonal. The linearization is of the whole
+    system; the reduction keeps this drive's four mechanical coordinates."""
+    switch = items.contact_switch
+    if not include_creep:
+        switch.SetValue(0.0) if hasattr(switch, "SetValue") else switch.__setitem__(0, 0.0)
+    try:
+        M, K, D = mbs.ComputeLinearizedSystem(settings_for(items))
+    finally:
+        if not include_creep:
+            switch.SetValue(1.0) if hasattr(switch, "SetValue") else switch.__setitem__(0, 1.0)
+    T = reduction_matrix(mbs, items, params.drivetrain.chi, M.shape[0])
+    return T.T @ M @ T, T.T @ K @ T, T.T @ D @ T
