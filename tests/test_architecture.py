@@ -180,3 +180,13 @@ def test_no_module_imports_a_layer_above_it(module):
 def test_nothing_imports_the_command_line():
     users = [n for n, deps in _graph().items() if "models.cli" in deps]
     assert not users, f"{users} import models.cli"
+
+
+def test_every_package_is_installed():
+    """A module that becomes a package (``models/exudyn_drive/``) must join pyproject's package list, or an
+    installed wheel lacks it while the tests, run from the checkout, still pass."""
+    import tomllib
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    listed = set(config["tool"]["setuptools"]["packages"])
+    packages = {name for name, path in _modules().items() if _is_package(path)}
+    assert packages <= listed, f"packages missing from pyproject.toml [tool.setuptools] packages: {packages - listed}"

@@ -71,6 +71,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
 
 
 def _check_forms(gear, creep_function, motor):
+    """Refuse a form that is not one of the allowed, naming them."""
     if gear not in GEAR_FORMS:
         raise ValueError(f"gear = {gear!r}: allowed: {', '.join(GEAR_FORMS)}")
     if creep_function not in CREEP_FUNCTIONS:

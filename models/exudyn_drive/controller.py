@@ -26,7 +26,6 @@ def add_prestep(mbs, function):
     mbs.SetPreStepUserFunction(run_controllers)
 
 
-
 def run_controllers(mbs, t):
     """Sample every drive controller of ``mbs`` that is due at the start of the coming step. Installed by
     :func:`add_drive` as the system's pre-step user function; a script with a pre-step function of its own

@@ -24,12 +24,13 @@ MOTOR_FORMS = ("charges", "ode1")
 MOTOR_COORDINATES = ("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q", "E_el")
 
 
-
 class _Diverged(Exception):
+    """A state left the physical range inside the Python motor function (``motor="ode1"``): Exudyn
+    stops the solve, and ``models.exudyn_solver`` names the variable, the time and the value."""
+
     def __init__(self, name, t, value):
         super().__init__(f"{name} = {value!r} at t = {t:.6g} s")
         self.name, self.t, self.value = name, t, value
-
 
 
 def add_motor(mbs, params, items, currents0):
