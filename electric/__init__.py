@@ -1,12 +1,18 @@
-"""Electrical part of the drive: the three-phase asynchronous motor of the paper's Eqs. (5)–(7), and
-the inverter with field-oriented and traction control (``electric.foc``, issue 11)."""
-from .foc import (FOC_OUT_NAMES, FOC_STATE_NAMES, N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT,
-                  N_TRACTION_STATE, TRACTION_OUT_NAMES, TRACTION_STATE_NAMES, FieldOrientedController,
-                  FocConstants, FocInputs, FocOutputs, FocState, SupplyFOC, TractionConstants, TractionControl, TractionController, TractionInputs,
-                  TractionOutputs, TractionState,
-                  check_foc, foc_constants, foc_magnetized_state, foc_steady_currents, foc_step, limit_voltage, pwm_voltage,
-                  steady_state_voltage, traction_constants, traction_initial_state, traction_step)
+"""Electrical part of the drive: the three-phase asynchronous motor of the paper's Eqs. (5)–(7)
+(``electric.motor``), and the inverter-fed supply (issue 11), in rooms of one purpose: its parameters
+(``electric.supply``), the traction control and its anti-slip (``electric.traction_control``,
+``electric.antislip``), the current loop (``electric.current_control``) and the inverter
+(``electric.inverter``). ``electric.foc`` re-exports the last four under their old name."""
+from .current_control import (FOC_OUT_NAMES, FOC_STATE_NAMES, N_FOC_OUT, N_FOC_STATE, FieldOrientedController,
+                              FocConstants, FocInputs, FocOutputs, FocState, check_foc, foc_constants,
+                              foc_magnetized_state, foc_steady_currents, foc_step, steady_state_voltage)
+from .inverter import limit_voltage, pwm_voltage
 from .motor import InductionMotor, MotorConstants, park_didt, park_power, park_torque, supply_voltage
+from .supply import SupplyFOC
+from .traction_control import (N_TRACTION_OUT, N_TRACTION_STATE, TRACTION_OUT_NAMES, TRACTION_STATE_NAMES,
+                               TractionConstants, TractionControl, TractionController, TractionInputs,
+                               TractionOutputs, TractionState, traction_constants, traction_initial_state,
+                               traction_step)
 
 __all__ = [
     "InductionMotor", "MotorConstants", "park_didt", "park_power", "park_torque", "supply_voltage",

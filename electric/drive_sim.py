@@ -2,9 +2,9 @@
 
 The rotor's mechanical speed is prescribed (constant); the four motor currents of Eq. (5) are
 integrated with a fixed-step RK4 at step ``h`` (``electric.motor.park_didt``), and the controller
-(:func:`electric.foc.foc_step`) is sampled every ``T_s = n·h`` at the start of a step, its voltage
+(:func:`electric.current_control.foc_step`) is sampled every ``T_s = n·h`` at the start of a step, its voltage
 held over the sample period (zero-order hold; the one-sample computation delay lives in the
-controller). With ``supply.pwm`` the switched inverter voltage :func:`electric.foc.pwm_voltage` is
+controller). With ``supply.pwm`` the switched inverter voltage :func:`electric.inverter.pwm_voltage` is
 evaluated at each RK4 stage time instead. The loop is compiled with numba.
 
 This is the simulation the motulator comparison uses (``tests/test_foc.py``), and a tool for
@@ -17,9 +17,10 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .foc import (FO_TREF, FO_UA, FO_UB, N_FOC_OUT, N_FOC_STATE, SupplyFOC, check_foc, foc_constants,
-                  foc_magnetized_state, foc_step, pwm_voltage)
+from .current_control import FO_TREF, FO_UA, FO_UB, N_FOC_OUT, N_FOC_STATE, check_foc, foc_constants, foc_magnetized_state
+from .jitable import foc_step, pwm_voltage
 from .motor import park_didt, park_torque
+from .supply import SupplyFOC
 
 _didt = njit(cache=False)(park_didt)
 _torque = njit(cache=False)(park_torque)
@@ -32,7 +33,7 @@ class HeldSpeedResult(NamedTuple):
     ``t = 0, h, …, N·h``; ``u_alpha, u_beta`` are the voltages held over the step that starts
     there (the averaged command; with PWM, the switched voltage at the step's start);
     ``samples`` holds the controller outputs at each sample instant, one row per sample, columns
-    :data:`electric.foc.FOC_OUT_NAMES`, taken at ``t_samples``."""
+    :data:`electric.current_control.FOC_OUT_NAMES`, taken at ``t_samples``."""
 
     t: np.ndarray
     i_s_alpha: np.ndarray
@@ -112,11 +113,11 @@ def simulate_held_speed(motor, supply: SupplyFOC, omega, t_end, h=1e-5, torque_s
     ``torque_steps``: ``((t0, T0), (t1, T1), …)`` a piecewise-constant torque reference [s, Nm]
     read at each sample instant (``t0`` should be 0). ``magnetized``: start from the zero-torque
     steady state (flux at its reference, controller settled; see
-    :func:`electric.foc.foc_magnetized_state`) instead of zero currents. ``currents0`` overrides the
+    :func:`electric.current_control.foc_magnetized_state`) instead of zero currents. ``currents0`` overrides the
     initial ``(i_s_alpha, i_s_beta, i_r_d, i_r_q)`` [A]. ``constants`` replaces the controller's
-    :class:`~electric.foc.FocConstants` (e.g. ``foc_constants(supply, motor)._replace(g_aw=0.0)``
+    :class:`~electric.current_control.FocConstants` (e.g. ``foc_constants(supply, motor)._replace(g_aw=0.0)``
     to switch anti-windup off in an experiment). The set-up is checked first with
-    :func:`electric.foc.check_foc` at ``omega``. Returns a :class:`HeldSpeedResult`.
+    :func:`electric.current_control.check_foc` at ``omega``. Returns a :class:`HeldSpeedResult`.
     """
     n_sub = check_foc(supply, motor, h, omega)
     n_steps = int(round(t_end / h))

@@ -28,7 +28,7 @@ import math
 import numpy as np
 
 from .drive_sim import simulate_held_speed
-from .foc import SupplyFOC
+from .supply import SupplyFOC
 
 PEAK_PER_POWER_INVARIANT = math.sqrt(2.0 / 3.0)
 

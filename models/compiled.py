@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from electric.foc import foc_step, pwm_voltage, traction_step
+from electric.jitable import foc_step, pwm_voltage, traction_step
 from electric.motor import park_didt, park_power, park_torque, supply_voltage
 
 from . import numba_cache

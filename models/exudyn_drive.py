@@ -70,6 +70,7 @@ from exudyn.itemInterface import (LoadCoordinate, MarkerNodeCoordinate, Node1D, 
                                   NodeGenericODE2,
                                   ObjectMass1D, ObjectRotationalMass1D, SensorNode, SensorObject)
 
+from electric.inverter import phase_references, pwm_voltage, symbolic_pwm_voltage
 from electric.motor import park_torque
 
 from .adhesion import KIND_EQ4
@@ -765,7 +766,7 @@ def run_controllers(mbs, t):
 
 
 class DriveController:
-    """The inverter and its control (``electric.foc``: ``traction_step``, ``foc_step``, ``pwm_voltage``) as
+    """The inverter and its control (``electric``: ``traction_step``, ``foc_step``, ``pwm_voltage``) as
     the sampled-data system it is: at each sample instant t_k = k·T_s (the first step that starts at or
     after it) it samples the stator currents, the rotor speed and the vehicle speed, and sets the voltage
     the inverter holds until the next sample. The voltage reaches the symbolic motor function through named
@@ -801,21 +802,14 @@ class DriveController:
         ua, ub, ma, mb, mc = self._reals
         if not self.pwm:
             return ua, ub
-        # carrier-based SVPWM (electric.foc.pwm_voltage): each leg at ±u_dc/2 where its normalised
-        # reference exceeds the triangle carrier (−1 at t = 0 and each period, +1 at half periods)
-        ph = esym.mod(self.f_sw * t, 1.0)
-        carrier = esym.IfThenElse(ph < 0.5, 4.0 * ph - 1.0, 3.0 - 4.0 * ph)
-        half, low = esym.Real(0.5 * self.u_dc), esym.Real(-0.5 * self.u_dc)
-        sa = esym.IfThenElse(ma > carrier, half, low)
-        sb = esym.IfThenElse(mb > carrier, half, low)
-        sc = esym.IfThenElse(mc > carrier, half, low)
-        return (_SQRT_2_3 * (sa - 0.5 * (sb + sc)), _SQRT_2_3 * 0.5 * math.sqrt(3.0) * (sb - sc))
+        # carrier-based SVPWM in symbolic form: the carrier at the motor function's own times, the legs'
+        # references m_a, m_b, m_c the reals _set_reals keeps at phase_references of the held command
+        return symbolic_pwm_voltage(t, ma, mb, mc, self.u_dc, self.f_sw, esym)
 
     def voltage(self, t):
         """(u_alpha, u_beta) [V] applied at time ``t`` (Python motor form)."""
         if not self.pwm:
             return self.hold[0], self.hold[1]
-        from electric import pwm_voltage
         return pwm_voltage(t, self.hold[0], self.hold[1], self.u_dc, self.f_sw)
 
     def _set_reals(self):
@@ -824,15 +818,9 @@ class DriveController:
         ua, ub = self.hold[0], self.hold[1]
         self._reals[0].SetValue(ua)
         self._reals[1].SetValue(ub)
-        if self.pwm:  # the legs' normalised references with the min–max zero sequence, as pwm_voltage
-            va = _SQRT_2_3 * ua
-            vb = _SQRT_2_3 * (-0.5 * ua + 0.5 * math.sqrt(3.0) * ub)
-            vc = _SQRT_2_3 * (-0.5 * ua - 0.5 * math.sqrt(3.0) * ub)
-            v0 = -0.5 * (max(va, vb, vc) + min(va, vb, vc))
-            half = 0.5 * self.u_dc
-            self._reals[2].SetValue((va + v0) / half)
-            self._reals[3].SetValue((vb + v0) / half)
-            self._reals[4].SetValue((vc + v0) / half)
+        if self.pwm:  # the legs' normalised references with the min–max zero sequence
+            for real, m in zip(self._reals[2:], phase_references(ua, ub, self.u_dc)):
+                real.SetValue(m)
 
     def attach(self, mbs):
         mbs.variables.setdefault(CONTROLLERS_KEY, []).append(self)
@@ -870,8 +858,6 @@ class DriveController:
         j = np.searchsorted(log_t, np.asarray(t, dtype=float) - 1e-9 * self.T_s, side="left") - 1
         return log[np.clip(j, 0, len(log) - 1)]
 
-
-_SQRT_2_3 = math.sqrt(2.0 / 3.0)
 
 
 def _scalar(value):

@@ -1,0 +1,546 @@
+"""The current loop of the traction motor: rotor-flux-oriented control (FOC), a sampled-data controller.
+
+Everything here uses the motor's power-invariant αβ scaling (``electric.motor``): a space vector is
+``x = √(2/3)·(x_a + a·x_b + a²·x_c)``, so the line supply of Eq. (5) is ``|u| = √(3/2)·U``. The
+controller knows nothing of Exudyn or of the integrator that drives it. Its parameters are
+:class:`~electric.supply.SupplyFOC`; the torque reference comes from ``electric.traction_control``; the
+command goes to the inverter (``electric.inverter``: the voltage limit, PWM).
+
+Machine quantities used by the controller (derived from :class:`~electric.motor.InductionMotor`):
+``Lss = Ls + Lm/2``, ``Lrr = Lr + Lm/2``, ``M = 3/2·Lm``, ``k_r = M/Lrr``, rotor time constant
+``τ_r = Lrr/Rr``, transient (leakage) inductance ``L_σ = Lss − M²/Lrr = σ·Lss`` and the
+"total" resistance ``R_σ = Rs + k_r²·Rr``. These are the inverse-Γ parameters (Slemon, IEEE TIA
+1989, https://doi.org/10.1109/28.44251): ``L_sgm = L_σ``, ``L_M = M²/Lrr``, ``R_R = k_r²·Rr``.
+
+Field-oriented control, indirect rotor-flux orientation (Blaschke, Siemens Review 34, 1972;
+Hasse's indirect method as in Novotny & Lipo, "Vector control and dynamics of AC drives", 1996,
+Ch. 5; Holtz, "Sensorless control of induction motor drives", Proc. IEEE 90(8), 2002). In the
+frame of the rotor flux ψ_r (d axis along ψ_r, angle θ_s, frequency ω_s)::
+
+    τ_r·dψ_r/dt + ψ_r = M·i_d                            rotor flux (current model)
+    ω_s = p·ω + ω_slip,  ω_slip = Rr·M·i_q / (Lrr·ψ_r)    slip frequency from the machine model
+    T   = p·(M/Lrr)·ψ_r·i_q                               torque (Eq. 6 in flux coordinates)
+
+The current model is integrated in the controller from the *measured* currents (a current-model
+flux estimator; with exact parameters it equals the true flux), so the references are
+``i_d_ref = ψ_r_ref/M`` and ``i_q_ref = T_ref·Lrr/(p·M·ψ̂_r)``, limited to ``|i| ≤ i_max`` with
+priority to ``i_d``. The stator equation in the same frame (inverse-Γ form) is::
+
+    L_σ·di/dt = u − R_σ·i − j·ω_s·L_σ·i + (Rr/Lrr − j·p·ω)·k_r·ψ_r
+
+Current controller, in complex form (e = i_ref − i, x the integrator, u_real the realized voltage)::
+
+    u = k_t·i_ref − k_fb·i + x + c_ff·u_ff
+    u_ff = j·ω_s·L_σ·i − (Rr/Lrr − j·p·ω)·k_r·ψ̂_r           (cross terms and back-EMF)
+    x_{k+1} = x_k + T_s·[k_i·e + g_aw·(u_real − u) + c_int·j·ω_s·(k_t·e + u_real − u)]
+
+``current_controller = "imc"`` (default): internal-model control with active resistance
+(Harnefors & Nee, "Model-based current control of AC machines using the internal model control
+method", IEEE TIA 34(1), 1998): R_a = α_c·L_σ − R_σ, k_t = α_c·L_σ, k_fb = k_t + R_a,
+k_i = α_c²·L_σ, g_aw = k_i/k_t = α_c, explicit decoupling c_ff = 1, c_int = 0. With exact
+parameters and no delay the closed loop is ``i = α_c/(s + α_c)·i_ref`` in both axes.
+``"complex_2dof"``: the 2DOF synchronous-frame complex-vector PI (Briz, Degner & Lorenz, IEEE TIA
+36(3), 2000, https://doi.org/10.1109/28.845057): k_t = α_c·L_σ, k_fb = 2·k_t, k_i = α_c·k_t,
+g_aw = α_c, no feedforward, the j·ω_s term in the integrator instead (c_int = 1), and u_real the
+mean of the last two held commands — the structure motulator 0.5.0 uses; kept for the cross-check.
+
+Anti-windup is back-calculation (Åström & Hägglund, "Advanced PID control", ISA 2006, Sec. 3.5)
+with tracking time ``1/g_aw = 1/α_c``, driven by the *realized* voltage: for "imc" the limited
+command the inverter holds over the current period. Using the held (delayed) command rather than
+the current limited one keeps the integrator from integrating over the computation delay: without
+it the q-current overshoots ≈ 10 % at α_c·T_s = 0.31; with it ≈ 1.5 %. The voltage is limited to
+the circle inscribed in the inverter's hexagon (the linear range of space-vector PWM), scaled by
+``modulation_limit``.
+
+Sampling correction (``sampling_correction``, derived in docs/foc.md): the voltage is held
+constant in the stationary frame over a period while the frame turns by ω_s·T_s, so the period
+mean of the current differs from its sample at t_k by ``j·ω_s·T_s²/(12·L_σ)·u``. Uncorrected,
+the current model regulates the samples and the flux settles low by ≈ (ω_s·T_s)²/(12·σ)
+(2.4 % at 94 rad/s no load, 250 µs); the controller therefore feeds the corrected current to the
+current loop and to the flux model.
+
+Digital delays: the currents are sampled at ``t_k``; the command computed there is applied from
+``t_k + T_s`` to ``t_k + 2·T_s`` (one-sample computation delay, zero-order hold). Its angle is
+advanced by ``k_comp·T_s·ω_s`` with ``k_comp = 1.5`` (the mid-point of the period it is applied
+in; Bae & Sul, IEEE TIA 39(3) 2003, https://doi.org/10.1109/TIA.2003.810660).
+
+One sample, :func:`foc_step`, in signal order: the currents into the flux frame, their period mean and
+ω_s (:func:`period_mean_currents`), the references (:func:`current_references`), the PI with its
+feedforward (:func:`controller_voltage`), the inverter's voltage limit, the realized voltage
+(:func:`realized_voltage`), the integrators (:func:`integrate`), the command for the next period
+(:func:`hold_next_command`) and the flux model (:func:`advance_flux_model`).
+
+Array layouts (all float64): the controller state ``FOC_STATE_NAMES`` and its outputs ``FOC_OUT_NAMES``,
+each with named index constants. Constant parameters are the NamedTuple of floats :class:`FocConstants`,
+which numba accepts as it is.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .inverter import limit_voltage, limit_voltage_flagged
+from .supply import SupplyFOC, check_positive
+
+# ================================================================================================
+# Constants for the hot path
+# ================================================================================================
+class FocConstants(NamedTuple):
+    """Constant parameters of :func:`foc_step` (floats; numba accepts this NamedTuple).
+
+    The current controller is ``u = k_t·i_ref − k_fb·i + x + c_ff·u_ff`` with
+    ``dx/dt = k_i·e + g_aw·(u_real − u) + c_int·j·ω_s·(k_t·e + u_real − u)``, e = i_ref − i.
+    """
+
+    T_s: float        # sample time [s]
+    p: float          # pole pairs
+    M: float          # main inductance 3/2·Lm [H]
+    k_r: float        # M/Lrr
+    alpha_r: float    # Rr/Lrr = 1/τ_r [1/s]
+    L_sigma: float    # transient inductance σ·Lss [H]
+    R_sigma: float    # Rs + k_r²·Rr [Ω]
+    psi_ref: float    # rotor-flux reference [Vs]
+    i_d_ref: float    # ψ_r_ref/M, limited to i_max [A]
+    i_max: float      # current limit [A]
+    u_max: float      # voltage limit [V]
+    k_t: float        # reference gain [Ω]
+    k_fb: float       # feedback gain [Ω]
+    k_i: float        # integral gain [Ω/s]
+    g_aw: float       # back-calculation gain 1/T_t [1/s]
+    c_int: float      # 1: complex-vector integrator (j·ω_s term), 0: none
+    c_ff: float       # 1: cross-term and back-EMF feedforward, 0: none
+    c_real_avg: float  # realized voltage: 0 the held command, 1 the mean of the last two
+    c_samp: float     # sampling correction T_s²/(12·L_σ) [s²/H], 0 = off
+    k_comp: float     # angle delay compensation factor
+    psi_min: float    # below this flux estimate no torque current is commanded [Vs]
+
+
+
+def machine_constants(motor):
+    """``(p, M, Lss, Lrr, L_σ, R_σ, k_r, α_r)`` from an :class:`~electric.motor.InductionMotor`'s
+    attributes (power-invariant αβ: Lss = Ls + Lm/2, Lrr = Lr + Lm/2, M = 3/2·Lm)."""
+    Lss = motor.Ls + 0.5 * motor.Lm
+    Lrr = motor.Lr + 0.5 * motor.Lm
+    M = 1.5 * motor.Lm
+    k_r = M / Lrr
+    L_sigma = Lss - M * M / Lrr
+    R_sigma = motor.Rs + k_r * k_r * motor.Rr
+    return float(motor.pole_pairs), M, Lss, Lrr, L_sigma, R_sigma, k_r, motor.Rr / Lrr
+
+
+def foc_constants(supply: SupplyFOC, motor) -> FocConstants:
+    """Pack the controller's constants from the supply parameters and the motor's attributes."""
+    p, M, _Lss, _Lrr, L_sigma, R_sigma, k_r, alpha_r = machine_constants(motor)
+    a = supply.alpha_c
+    if supply.current_controller == "imc":
+        # Harnefors & Nee 1998: active resistance R_a = α_c·L_σ − R_σ, k_p = α_c·L_σ, k_i = α_c²·L_σ
+        R_a = max(a * L_sigma - R_sigma, 0.0)
+        k_t = a * L_sigma
+        k_fb = k_t + R_a
+        k_i = a * (R_sigma + R_a)
+        g_aw = k_i / k_t
+        c_int, c_ff, c_real_avg = 0.0, 1.0, 0.0
+    else:
+        # "complex_2dof": Briz, Degner & Lorenz 2000 complex-vector PI in 2DOF form
+        k_t = a * L_sigma
+        k_fb = 2.0 * k_t
+        k_i = a * k_t
+        g_aw = a
+        c_int, c_ff, c_real_avg = 1.0, 0.0, 1.0
+    return FocConstants(
+        T_s=supply.T_s, p=p, M=M, k_r=k_r, alpha_r=alpha_r, L_sigma=L_sigma, R_sigma=R_sigma,
+        psi_ref=supply.psi_r_ref, i_d_ref=min(supply.psi_r_ref / M, supply.i_max), i_max=supply.i_max,
+        u_max=supply.u_max, k_t=k_t, k_fb=k_fb, k_i=k_i, g_aw=g_aw, c_int=c_int, c_ff=c_ff,
+        c_real_avg=c_real_avg,
+        c_samp=supply.T_s ** 2 / (12.0 * L_sigma) if supply.sampling_correction else 0.0,
+        k_comp=supply.k_comp, psi_min=1e-3 * supply.psi_r_ref)
+
+
+# ================================================================================================
+# Array layouts
+# ================================================================================================
+#: FOC controller state (float64 array, updated in place by :func:`foc_step`).
+#: ``u_*_next``: the command held over the coming period (αβ, and dq in the frame it was computed
+#: for); ``u_*_prev``: the one held over the period that just ended.
+FOC_STATE_NAMES = ("psi_hat", "theta_s", "x_d", "x_q", "u_alpha_next", "u_beta_next", "u_d_next",
+                   "u_q_next", "u_alpha_prev", "u_beta_prev")
+(FS_PSI, FS_THETA, FS_XD, FS_XQ, FS_UA_NEXT, FS_UB_NEXT, FS_UD_NEXT, FS_UQ_NEXT,
+ FS_UA_PREV, FS_UB_PREV) = range(len(FOC_STATE_NAMES))
+N_FOC_STATE = len(FOC_STATE_NAMES)
+
+#: FOC outputs (float64 array written by :func:`foc_step`).
+FOC_OUT_NAMES = ("u_alpha", "u_beta", "T_ref", "i_d", "i_q", "i_d_ref", "i_q_ref",
+                 "u_d", "u_q", "saturated", "omega_s", "psi_hat")
+(FO_UA, FO_UB, FO_TREF, FO_ID, FO_IQ, FO_ID_REF, FO_IQ_REF,
+ FO_UD, FO_UQ, FO_SAT, FO_WS, FO_PSI) = range(len(FOC_OUT_NAMES))
+N_FOC_OUT = len(FOC_OUT_NAMES)
+
+
+# ================================================================================================
+# Hot path: plain scalar code (numba-compilable, ``electric.jitable``; also callable from Python)
+# ================================================================================================
+def to_frame(c, s, x_alpha, x_beta):
+    """(x_d, x_q) of the αβ vector in the frame at angle θ, c = cos θ, s = sin θ."""
+    return c * x_alpha + s * x_beta, -s * x_alpha + c * x_beta
+
+
+def from_frame(c, s, x_d, x_q):
+    """(x_α, x_β) of the vector given in the frame at angle θ, c = cos θ, s = sin θ."""
+    return c * x_d - s * x_q, s * x_d + c * x_q
+
+
+def stator_frequency(cp, psi, omega_m, i_q):
+    """ω_s = p·ω + ω_slip [rad/s], the slip frequency Rr·M·i_q/(Lrr·ψ̂_r) from the current model (indirect
+    orientation); p·ω alone while the flux estimate is below ``psi_min``."""
+    if psi > cp.psi_min:
+        return omega_m + cp.alpha_r * cp.M * i_q / psi
+    return omega_m
+
+
+def period_mean_currents(state, cp, psi, omega_m, i_d, i_q):
+    """(i_d, i_q, ω_s) with the sampling correction: the period-mean current differs from the sample by
+    j·ω_s·T_s²/(12·L_σ)·u, u the command held over the period (see docs/foc.md); ω_s from the corrected
+    i_q. Without the correction (``c_samp = 0``) the sampled currents as they are."""
+    omega_s = stator_frequency(cp, psi, omega_m, i_q)
+    if cp.c_samp > 0.0:
+        w_c = cp.c_samp * omega_s
+        i_d = i_d - w_c * state[FS_UQ_NEXT]
+        i_q = i_q + w_c * state[FS_UD_NEXT]
+        omega_s = stator_frequency(cp, psi, omega_m, i_q)
+    return i_d, i_q, omega_s
+
+
+def current_references(cp, psi, T_ref):
+    """(i_d_ref, i_q_ref) [A]: the flux current, then the torque current for ``T_ref`` [Nm] within
+    |i| ≤ i_max (priority to i_d); no torque current before the flux has built up."""
+    i_d_ref = cp.i_d_ref
+    i_q_max = math.sqrt(max(cp.i_max * cp.i_max - i_d_ref * i_d_ref, 0.0))
+    if psi > cp.psi_min:
+        i_q_ref = T_ref / (cp.p * cp.k_r * psi)
+    else:
+        i_q_ref = 0.0
+    if i_q_ref > i_q_max:
+        i_q_ref = i_q_max
+    elif i_q_ref < -i_q_max:
+        i_q_ref = -i_q_max
+    return i_d_ref, i_q_ref
+
+
+def feedforward(cp, psi, omega_m, omega_s, i_d, i_q):
+    """(u_ff_d, u_ff_q) [V]: the cross terms j·ω_s·L_σ·i and the back-EMF −(Rr/Lrr − j·p·ω)·k_r·ψ̂_r."""
+    return (-omega_s * cp.L_sigma * i_q - cp.alpha_r * cp.k_r * psi,
+            omega_s * cp.L_sigma * i_d + omega_m * cp.k_r * psi)
+
+
+def controller_voltage(state, cp, psi, omega_m, omega_s, i_d, i_q, i_d_ref, i_q_ref):
+    """The PI's command (u_d, u_q) [V] before the limit: u = k_t·i_ref − k_fb·i + x + c_ff·u_ff."""
+    u_d = cp.k_t * i_d_ref - cp.k_fb * i_d + state[FS_XD]
+    u_q = cp.k_t * i_q_ref - cp.k_fb * i_q + state[FS_XQ]
+    if cp.c_ff > 0.0:
+        ff_d, ff_q = feedforward(cp, psi, omega_m, omega_s, i_d, i_q)
+        u_d += ff_d
+        u_q += ff_q
+    return u_d, u_q
+
+
+def realized_voltage(state, cp, c, s):
+    """The voltage realized over this period, in the flux frame (c = cos θ, s = sin θ): the limited command
+    the inverter holds (``c_real_avg = 0``), or the mean of the last two held commands (``c_real_avg = 1``)."""
+    if cp.c_real_avg > 0.0:
+        ra = 0.5 * (state[FS_UA_NEXT] + state[FS_UA_PREV])
+        rb = 0.5 * (state[FS_UB_NEXT] + state[FS_UB_PREV])
+        return to_frame(c, s, ra, rb)
+    return state[FS_UD_NEXT], state[FS_UQ_NEXT]
+
+
+def integrate(state, cp, omega_s, e_d, e_q, a_d, a_q):
+    """Advance the PI integrators over T_s: x += T_s·[k_i·e + g_aw·a + c_int·j·ω_s·(k_t·e + a)], e the current
+    error, a = u_real − u the back-calculation anti-windup term (neither the DC-link limit nor the computation
+    delay winds the integrators up); c_int adds the complex-vector term j·ω_s."""
+    T_s = cp.T_s
+    w_i = cp.c_int * omega_s
+    state[FS_XD] += T_s * (cp.k_i * e_d + cp.g_aw * a_d - w_i * (cp.k_t * e_q + a_q))
+    state[FS_XQ] += T_s * (cp.k_i * e_q + cp.g_aw * a_q + w_i * (cp.k_t * e_d + a_d))
+
+
+def hold_next_command(state, cp, theta, omega_s, u_d, u_q):
+    """Keep the limited command (u_d, u_q) for the next period, rotated to αβ at the angle advanced by
+    k_comp·T_s·ω_s (the middle of the period it is applied in); the command held now becomes the previous."""
+    th_u = theta + cp.k_comp * cp.T_s * omega_s
+    u_alpha, u_beta = from_frame(math.cos(th_u), math.sin(th_u), u_d, u_q)
+    state[FS_UA_PREV] = state[FS_UA_NEXT]
+    state[FS_UB_PREV] = state[FS_UB_NEXT]
+    state[FS_UA_NEXT] = u_alpha
+    state[FS_UB_NEXT] = u_beta
+    state[FS_UD_NEXT] = u_d
+    state[FS_UQ_NEXT] = u_q
+
+
+def advance_flux_model(state, cp, psi, theta, omega_s, i_d):
+    """The current-model flux estimate τ_r·dψ̂_r/dt + ψ̂_r = M·i_d and the flux angle dθ_s/dt = ω_s, forward
+    Euler over T_s ≪ τ_r; θ_s kept in (−π, π]."""
+    state[FS_PSI] = psi + cp.T_s * cp.alpha_r * (cp.M * i_d - psi)
+    theta = theta + cp.T_s * omega_s
+    if theta > math.pi:
+        theta -= 2.0 * math.pi
+    elif theta < -math.pi:
+        theta += 2.0 * math.pi
+    state[FS_THETA] = theta
+
+
+def foc_step(state, cp, i_s_alpha, i_s_beta, omega_motor, T_ref_in, out):
+    """One sample of the rotor-flux-oriented current controller, at the sample instant ``t_k``.
+
+    ``state`` (float64, :data:`FOC_STATE_NAMES`) is updated in place; ``cp`` is a
+    :class:`FocConstants`; ``i_s_alpha, i_s_beta`` [A] are the stator currents sampled at ``t_k``
+    (power-invariant), ``omega_motor`` [rad/s] the rotor's mechanical speed, ``T_ref_in`` [Nm] the
+    torque reference. Writes into ``out`` (:data:`FOC_OUT_NAMES`):
+
+    - ``out[FO_UA], out[FO_UB]``: the stator voltage to hold over ``[t_k, t_k + T_s)`` — the command
+      computed at the previous sample (one-sample computation delay, zero-order hold);
+    - ``out[FO_TREF]``: the torque reference after the current limit, p·k_r·ψ̂_r·i_q_ref;
+    - the rest: flux-frame currents (after the sampling correction), references, the new
+      (limited) command in dq, a saturation flag, ω_s and the flux estimate.
+
+    Nothing is allocated.
+    """
+    psi = state[FS_PSI]
+    theta = state[FS_THETA]
+    # the voltage applied during this period was computed one sample ago
+    out[FO_UA] = state[FS_UA_NEXT]
+    out[FO_UB] = state[FS_UB_NEXT]
+
+    c = math.cos(theta)
+    s = math.sin(theta)
+    i_d, i_q = to_frame(c, s, i_s_alpha, i_s_beta)
+    omega_m = cp.p * omega_motor                       # electrical rotor speed p·φ̇₁
+    i_d, i_q, omega_s = period_mean_currents(state, cp, psi, omega_m, i_d, i_q)
+    i_d_ref, i_q_ref = current_references(cp, psi, T_ref_in)
+
+    u_d, u_q = controller_voltage(state, cp, psi, omega_m, omega_s, i_d, i_q, i_d_ref, i_q_ref)
+    u_d_lim, u_q_lim, sat = limit_voltage_flagged(u_d, u_q, cp.u_max)   # DC-link circle (linear SVPWM)
+    ur_d, ur_q = realized_voltage(state, cp, c, s)
+    integrate(state, cp, omega_s, i_d_ref - i_d, i_q_ref - i_q, ur_d - u_d, ur_q - u_q)
+    hold_next_command(state, cp, theta, omega_s, u_d_lim, u_q_lim)
+    advance_flux_model(state, cp, psi, theta, omega_s, i_d)
+
+    out[FO_TREF] = cp.p * cp.k_r * psi * i_q_ref
+    out[FO_ID] = i_d
+    out[FO_IQ] = i_q
+    out[FO_ID_REF] = i_d_ref
+    out[FO_IQ_REF] = i_q_ref
+    out[FO_UD] = u_d_lim
+    out[FO_UQ] = u_q_lim
+    out[FO_SAT] = sat
+    out[FO_WS] = omega_s
+    out[FO_PSI] = psi
+
+
+#: the steps :func:`foc_step` calls (``electric.jitable`` makes them callable from numba-compiled code)
+HOT_PATH = (to_frame, from_frame, stator_frequency, period_mean_currents, current_references, feedforward,
+            controller_voltage, realized_voltage, integrate, hold_next_command, advance_flux_model)
+
+
+def foc_magnetized_state(state, cp, omega_motor, torque=0.0):
+    """Fill ``state`` with the controller's steady state at torque ``torque`` [Nm] (0: no load), rotor
+    speed ``omega_motor`` [rad/s], rotor flux at its reference along the α axis at t = 0.
+
+    The matching motor currents are ``foc_steady_currents(cp, torque)``: i_s = (i_d, i_q) with
+    i_d = ψ_r/M, i_q = T/(p·k_r·ψ_r), and i_r = (0, −M·i_q/Lrr), so that ψ_r = M·i_s + Lrr·i_r lies on
+    α. In steady state e = 0 and u = R_σ·i + j·ω_s·L_σ·i − (α_r − j·p·ω)·k_r·ψ_r, so the integrator holds
+    u − k_t·i_ref + k_fb·i − c_ff·u_ff; the held commands are the steady-state voltage at the angles they
+    are applied at.
+    """
+    i_d, i_q, _i_r_d, _i_r_q = foc_steady_currents(cp, torque)
+    psi = cp.M * i_d
+    omega_m = cp.p * omega_motor
+    omega_s = omega_m + cp.alpha_r * cp.M * i_q / psi
+    ff_d, ff_q = feedforward(cp, psi, omega_m, omega_s, i_d, i_q)
+    u_d, u_q = limit_voltage(cp.R_sigma * i_d + ff_d, cp.R_sigma * i_q + ff_q, cp.u_max)
+    state[FS_PSI] = psi
+    state[FS_THETA] = 0.0
+    state[FS_XD] = u_d - (cp.k_t - cp.k_fb) * i_d - cp.c_ff * ff_d
+    state[FS_XQ] = u_q - (cp.k_t - cp.k_fb) * i_q - cp.c_ff * ff_q
+    # held over [0, T_s): computed at −T_s, angle −T_s·ω_s + k_comp·T_s·ω_s; the one before at −2·T_s
+    th = (cp.k_comp - 1.0) * cp.T_s * omega_s
+    state[FS_UA_NEXT], state[FS_UB_NEXT] = from_frame(math.cos(th), math.sin(th), u_d, u_q)
+    th -= cp.T_s * omega_s
+    state[FS_UA_PREV], state[FS_UB_PREV] = from_frame(math.cos(th), math.sin(th), u_d, u_q)
+    state[FS_UD_NEXT] = u_d
+    state[FS_UQ_NEXT] = u_q
+
+
+def foc_steady_currents(cp, torque=0.0):
+    """(i_s_alpha, i_s_beta, i_r_d, i_r_q) [A] of the rotor-flux-oriented steady state at ``torque`` [Nm]
+    with the flux at its reference along α (t = 0): i_d = ψ_r/M, i_q = T/(p·k_r·ψ_r), i_r = (0, −M·i_q/Lrr)."""
+    i_d = cp.i_d_ref
+    psi = cp.M * i_d
+    i_q = torque / (cp.p * cp.k_r * psi)
+    return i_d, i_q, 0.0, -cp.k_r * i_q
+
+
+# ================================================================================================
+# Checks before a run
+# ================================================================================================
+def steady_state_voltage(supply: SupplyFOC, motor, omega_motor, torque=0.0):
+    """Closed-form steady-state stator voltage magnitude [V] under rotor-flux orientation at rotor
+    speed ``omega_motor`` [rad/s] and torque ``torque`` [Nm] at ψ_r = psi_r_ref:
+    u = R_s·i + j·ω_s·ψ_s with ψ_s = L_σ·i + k_r·ψ_r (flux coordinates)."""
+    p, M, _Lss, Lrr, L_sigma, _R, k_r, alpha_r = machine_constants(motor)
+    psi = supply.psi_r_ref
+    i_d = psi / M
+    i_q = torque * Lrr / (p * M * psi)
+    omega_s = p * omega_motor + alpha_r * M * i_q / psi
+    u_d = motor.Rs * i_d - omega_s * L_sigma * i_q
+    u_q = motor.Rs * i_q + omega_s * (L_sigma * i_d + k_r * psi)
+    return math.hypot(u_d, u_q)
+
+
+def check_foc(supply: SupplyFOC, motor, h, omega_operating, torque_operating=0.0):
+    """Refuse (ValueError) a FOC set-up the run cannot honour; call it when preparing a run.
+
+    - ``T_s`` must be a whole multiple of the integration step ``h``;
+    - ``i_max`` must exceed the magnetising current ψ_r_ref/M (power-invariant magnitude);
+    - the DC link must reach the flux at ``omega_operating`` [rad/s, mechanical] with
+      ``torque_operating`` [Nm]: the steady-state |u| (:func:`steady_state_voltage`) ≤ u_max;
+    - with PWM, a carrier period must hold at least 20 integration steps.
+
+    Returns the number of integration steps per sample, ``T_s/h``.
+    """
+    check_positive("run", "h", h)
+    ratio = supply.T_s / h
+    n = int(round(ratio))
+    if n < 1 or abs(ratio - n) > 1e-9 * max(ratio, 1.0):
+        raise ValueError(f"supply.T_s = {supply.T_s!r} s: must be a whole multiple of the integration "
+                         f"step h = {h!r} s (T_s/h = {ratio:.6g}); e.g. T_s = {max(n, 1) * h:.6g} s, or "
+                         f"h = {supply.T_s / math.ceil(ratio):.6g} s")
+    _p, M, *_ = machine_constants(motor)
+    i_mag = supply.psi_r_ref / M
+    if supply.i_max <= i_mag:
+        raise ValueError(f"supply.i_max = {supply.i_max!r} A: must exceed the magnetising current "
+                         f"psi_r_ref/M = {i_mag:.4g} A (power-invariant magnitude, M = 3/2*Lm), or no "
+                         f"current is left for torque")
+    u_need = steady_state_voltage(supply, motor, omega_operating, torque_operating)
+    if u_need > supply.u_max:
+        raise ValueError(
+            f"supply.psi_r_ref = {supply.psi_r_ref!r} Vs: at {omega_operating:.4g} rad/s and "
+            f"{torque_operating:.4g} Nm the motor needs |u| = {u_need:.5g} V, more than the DC link gives "
+            f"(modulation_limit*u_dc/sqrt(2) = {supply.u_max:.5g} V); lower psi_r_ref below "
+            f"{supply.psi_r_ref * supply.u_max / u_need:.4g} Vs or raise u_dc above "
+            f"{supply.u_dc * u_need / supply.u_max:.5g} V")
+    if supply.pwm:
+        steps = 1.0 / (supply.f_sw * h)
+        if steps < 20.0:
+            raise ValueError(f"supply.f_sw = {supply.f_sw!r} Hz: a carrier period holds only {steps:.3g} "
+                             f"integration steps of h = {h!r} s; at least 20 are needed, so h <= "
+                             f"{1.0 / (20.0 * supply.f_sw):.3g} s or f_sw <= {1.0 / (20.0 * h):.4g} Hz")
+        half = 0.5 / supply.f_sw
+        r = supply.T_s / half
+        if abs(r - round(r)) > 1e-9 * max(r, 1.0):
+            warnings.warn(f"supply.T_s = {supply.T_s!r} s is not a whole multiple of the half carrier "
+                          f"period {half:.4g} s: samples are not synchronous with the carrier and the "
+                          f"sampled current carries ripple", stacklevel=2)
+    return n
+
+
+# ================================================================================================
+# Python-level wrapper for users' own scripts
+# ================================================================================================
+@dataclass(frozen=True)
+class FocInputs:
+    """Inputs of the FOC at a sample instant: the sampled stator currents (power-invariant αβ)
+    [A], the rotor's mechanical speed [rad/s] and the torque reference [Nm]."""
+
+    i_s_alpha: float
+    i_s_beta: float
+    omega_motor: float
+    T_ref: float
+
+
+@dataclass(frozen=True)
+class FocOutputs:
+    """Outputs of one FOC sample (:data:`FOC_OUT_NAMES`): the voltage to hold over the coming
+    period [V], the limited torque reference [Nm], flux-frame currents and references [A], the new
+    command in dq [V], the saturation flag, ω_s [rad/s] and the flux estimate [Vs]."""
+
+    u_alpha: float
+    u_beta: float
+    T_ref: float
+    i_d: float
+    i_q: float
+    i_d_ref: float
+    i_q_ref: float
+    u_d: float
+    u_q: float
+    saturated: float
+    omega_s: float
+    psi_hat: float
+
+
+@dataclass(frozen=True)
+class FocState:
+    """The FOC's states (:data:`FOC_STATE_NAMES`): flux estimate [Vs], flux angle [rad], PI
+    integrators [V], held commands [V]."""
+
+    psi_hat: float
+    theta_s: float
+    x_d: float
+    x_q: float
+    u_alpha_next: float
+    u_beta_next: float
+    u_d_next: float
+    u_q_next: float
+    u_alpha_prev: float
+    u_beta_prev: float
+
+
+assert tuple(FocOutputs.__dataclass_fields__) == FOC_OUT_NAMES
+assert tuple(FocState.__dataclass_fields__) == FOC_STATE_NAMES
+
+
+class FieldOrientedController:
+    """Sampled-data rotor-flux-oriented controller for scripts: ``reset()``, then at each sample
+    instant ``sample(i_s_alpha, i_s_beta, omega_motor, T_ref)`` → voltage to hold for ``T_s``.
+
+    Built on :func:`foc_step`; ``state`` and ``out`` are the arrays it works on (see
+    :data:`FOC_STATE_NAMES`, :data:`FOC_OUT_NAMES`), ``cp`` the :class:`FocConstants`.
+    """
+
+    def __init__(self, supply: SupplyFOC, motor):
+        self.supply = supply
+        self.cp = foc_constants(supply, motor)
+        self.state = np.zeros(N_FOC_STATE)
+        self.out = np.zeros(N_FOC_OUT)
+
+    @property
+    def T_s(self):
+        return self.cp.T_s
+
+    def reset(self, magnetized=False, omega_motor=0.0):
+        """Zero state (no flux), or the magnetised zero-torque steady state at ``omega_motor``."""
+        self.state[:] = 0.0
+        self.out[:] = 0.0
+        if magnetized:
+            foc_magnetized_state(self.state, self.cp, omega_motor)
+
+    def sample(self, i_s_alpha, i_s_beta, omega_motor, T_ref):
+        """Run one sample; returns (u_alpha, u_beta) [V] to hold until the next sample."""
+        foc_step(self.state, self.cp, i_s_alpha, i_s_beta, omega_motor, T_ref, self.out)
+        return float(self.out[FO_UA]), float(self.out[FO_UB])
+
+    def step(self, inputs: FocInputs) -> FocOutputs:
+        """Run one sample from a :class:`FocInputs`; returns all outputs."""
+        self.sample(inputs.i_s_alpha, inputs.i_s_beta, inputs.omega_motor, inputs.T_ref)
+        return self.outputs()
+
+    def outputs(self) -> FocOutputs:
+        """The last sample's outputs."""
+        return FocOutputs(*self.out.tolist())
+
+    def states(self) -> FocState:
+        """A snapshot of the states."""
+        return FocState(*self.state.tolist())

@@ -1,0 +1,28 @@
+"""The controller's and the inverter's hot-path functions, made callable from numba-compiled code.
+
+:func:`~electric.current_control.foc_step`, :func:`~electric.traction_control.traction_step` and
+:func:`~electric.inverter.pwm_voltage` are plain Python built from steps of one purpose each, in the rooms
+``current_control``, ``traction_control``, ``antislip`` and ``inverter``. A function that numba compiles may
+call only functions numba knows, so importing this module registers every such step with numba's public
+``numba.extending.register_jitable`` (each room lists its steps in ``HOT_PATH``); the steps stay ordinary
+functions for the Python callers (the Exudyn controller, the scripts' wrappers). The registering lives here,
+not in the rooms, so that importing ``electric`` does not import numba.
+
+Import the three top-level functions from here to compile them (``models.compiled``,
+``electric.drive_sim``). A new controller adds its module's ``HOT_PATH`` to :data:`STEPS`.
+"""
+from __future__ import annotations
+
+from numba.extending import register_jitable
+
+from . import antislip, current_control, inverter, traction_control
+from .current_control import foc_step
+from .inverter import pwm_voltage
+from .traction_control import traction_step
+
+#: every step the three functions call, registered once (on this module's first import)
+STEPS = current_control.HOT_PATH + traction_control.HOT_PATH + antislip.HOT_PATH + inverter.HOT_PATH
+for _step in STEPS:
+    register_jitable(_step)
+
+__all__ = ["foc_step", "traction_step", "pwm_voltage", "STEPS"]

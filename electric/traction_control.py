@@ -1,0 +1,304 @@
+"""Traction control above the current loop: the torque demand with a ramp, an optional speed PI (cruise
+control), and anti-slip (``electric.antislip``) -> the motor-torque reference T_ref.
+
+A sampled-data controller, sampled with the current loop at T_s; it knows nothing of Exudyn or of the
+integrator that drives it. Its parameters are :class:`TractionControl` (``[control]``), packed for the hot
+path into the NamedTuple of floats :class:`TractionConstants`; its state and outputs are float64 arrays with
+the names :data:`TRACTION_STATE_NAMES` and :data:`TRACTION_OUT_NAMES` and named index constants.
+
+One sample, :func:`traction_step`: the ramped demand (:func:`ramped_demand`), the speed PI when on
+(:func:`speed_command`), the limit ±T_max, then the anti-slip's creep, rim acceleration and torque factor.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .antislip import antislip_factor, antislip_torque, rim_acceleration, wheel_creep
+from .supply import check_positive
+
+
+# ================================================================================================
+# Parameters
+# ================================================================================================
+@dataclass(frozen=True)
+class TractionControl:
+    """Traction control above the FOC (``[control]``): torque demand, speed PI, anti-slip.
+
+    ==================  =========  ========  ========================================================
+    parameter           unit       default   description and source
+    ==================  =========  ========  ========================================================
+    T_demand            Nm         2000.0    motor-torque demand (tractive effort at the motor shaft).
+                                             Assumed: ≈ the direct-on-line operating torque
+    ramp_rate           Nm/s       20000.0   rate limit of the demand (assumed: 0 → 2 kNm in 0.1 s)
+    T_max               Nm         30000.0   |T_ref| limit of traction control (assumed; the FOC's
+                                             default current limit gives ≈ 28 kNm)
+    speed_control       –          False     True: a speed PI sets the torque, capped by the
+                                             ramped demand (cruise control)
+    speed_feedback      –          "wheel"   "wheel": r·ω_wheel; "vehicle": V
+    v_ref               m/s        20.0      speed target of the speed PI (assumed)
+    kp_speed            Nm/(m/s)   5000.0    speed PI proportional gain (assumed)
+    ki_speed            Nm/m       5000.0    speed PI integral gain (assumed); clamping anti-windup
+    wheel_radius        m          0.5       r, converts ω_wheel to a rim speed (assumed; the paper
+                                             does not give r)
+    antislip            –          True      re-adhesion control on or off
+    creep_threshold     –          0.05      creep (r·ω_wheel − V)/V above which the torque is
+                                             reduced (assumed; the dry peak of Eq. (4) is near 0.02,
+                                             the wet one near 0.1)
+    accel_threshold     m/s²       5.0       rim acceleration r·dω_wheel/dt above which the torque is
+                                             reduced (assumed; ≈ 0.5 g, far above a train's)
+    reduce_rate         1/s        20.0      rate at which the torque factor falls while slipping
+                                             (assumed: to zero in 50 ms)
+    recover_rate        1/s        1.0       rate at which it recovers afterwards (assumed)
+    k_min               –          0.0       lowest torque factor
+    V_min               m/s        0.5       creep denominator floor near standstill
+    ==================  =========  ========  ========================================================
+
+    Anti-slip is the threshold scheme used in locomotives and EMUs (Pichlík & Zděnek, "Overview of
+    slip control methods used in locomotives", Trans. Electr. Eng. 3(2) 2014, 38–43: the wheel's
+    circumferential speed is compared with the vehicle speed and the wheel acceleration with
+    thresholds; when either is exceeded the tractive effort is cut and then restored slowly; also
+    Zhao & Liang, Vehicle Syst. Dyn. 51(8) 2013, 1173–1185, https://doi.org/10.1080/00423114.2013.788194).
+    Here a factor k ∈ [k_min, 1] multiplies the torque command: it falls at ``reduce_rate`` while
+    the creep or the rim acceleration exceeds its threshold and rises at ``recover_rate`` otherwise.
+    """
+
+    T_demand: float = 2000.0
+    ramp_rate: float = 20000.0
+    T_max: float = 30000.0
+    speed_control: bool = False
+    speed_feedback: str = "wheel"
+    v_ref: float = 20.0
+    kp_speed: float = 5000.0
+    ki_speed: float = 5000.0
+    wheel_radius: float = 0.5
+    antislip: bool = True
+    creep_threshold: float = 0.05
+    accel_threshold: float = 5.0
+    reduce_rate: float = 20.0
+    recover_rate: float = 1.0
+    k_min: float = 0.0
+    V_min: float = 0.5
+
+    def __post_init__(self):
+        T = self.T_demand
+        if not (isinstance(T, (int, float)) and math.isfinite(T)):
+            raise ValueError(f"control.T_demand = {T!r}: must be a finite number")
+        for name in ("ramp_rate", "T_max", "wheel_radius", "creep_threshold", "accel_threshold",
+                     "reduce_rate", "recover_rate", "V_min"):
+            check_positive("control", name, getattr(self, name))
+        for name in ("v_ref", "kp_speed", "ki_speed"):
+            check_positive("control", name, getattr(self, name), allow_zero=True)
+        if not (isinstance(self.k_min, (int, float)) and 0.0 <= self.k_min <= 1.0):
+            raise ValueError(f"control.k_min = {self.k_min!r}: must be in [0, 1]")
+        if abs(T) > self.T_max:
+            raise ValueError(f"control.T_demand = {T!r} Nm: |T_demand| must be <= T_max = {self.T_max!r} Nm")
+        for name in ("speed_control", "antislip"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"control.{name} = {getattr(self, name)!r}: must be true or false")
+        if self.speed_feedback not in ("wheel", "vehicle"):
+            raise ValueError(f"control.speed_feedback = {self.speed_feedback!r}: must be 'wheel' or 'vehicle'")
+
+
+# ================================================================================================
+# Constants for the hot path
+# ================================================================================================
+class TractionConstants(NamedTuple):
+    """Constant parameters of :func:`traction_step` (floats; flags as 0.0/1.0)."""
+
+    T_s: float
+    T_demand: float
+    ramp_rate: float
+    T_max: float
+    speed_control: float
+    speed_on_vehicle: float
+    v_ref: float
+    kp_speed: float
+    ki_speed: float
+    r: float
+    antislip: float
+    creep_threshold: float
+    accel_threshold: float
+    reduce_rate: float
+    recover_rate: float
+    k_min: float
+    V_min: float
+
+
+def traction_constants(control: TractionControl, T_s: float) -> TractionConstants:
+    """Pack the traction controller's constants (sampled at ``T_s``, usually the FOC's)."""
+    c = control
+    return TractionConstants(
+        T_s=T_s, T_demand=float(c.T_demand), ramp_rate=c.ramp_rate, T_max=c.T_max,
+        speed_control=1.0 if c.speed_control else 0.0,
+        speed_on_vehicle=1.0 if c.speed_feedback == "vehicle" else 0.0,
+        v_ref=c.v_ref, kp_speed=c.kp_speed, ki_speed=c.ki_speed, r=c.wheel_radius,
+        antislip=1.0 if c.antislip else 0.0, creep_threshold=c.creep_threshold,
+        accel_threshold=c.accel_threshold, reduce_rate=c.reduce_rate, recover_rate=c.recover_rate,
+        k_min=c.k_min, V_min=c.V_min)
+
+
+# ================================================================================================
+# Array layouts
+# ================================================================================================
+#: Traction-control state (float64 array, updated in place by :func:`traction_step`).
+TRACTION_STATE_NAMES = ("T_ramped", "x_speed", "k_antislip", "omega_wheel_prev", "started")
+TS_TRAMP, TS_XSPEED, TS_KAS, TS_WPREV, TS_STARTED = range(len(TRACTION_STATE_NAMES))
+N_TRACTION_STATE = len(TRACTION_STATE_NAMES)
+
+#: Traction-control outputs.
+TRACTION_OUT_NAMES = ("T_ref", "creep", "rim_accel", "slipping", "T_command")
+TO_TREF, TO_CREEP, TO_ACCEL, TO_SLIP, TO_TCMD = range(len(TRACTION_OUT_NAMES))
+N_TRACTION_OUT = len(TRACTION_OUT_NAMES)
+
+
+# ================================================================================================
+# Hot path: plain scalar code (numba-compilable, ``electric.jitable``; also callable from Python)
+# ================================================================================================
+def ramped_demand(state, tp):
+    """The torque demand after its rate limit ``ramp_rate`` [Nm]; advances ``state[TS_TRAMP]``."""
+    T_r = state[TS_TRAMP]
+    step = tp.ramp_rate * tp.T_s
+    dT = tp.T_demand - T_r
+    if dT > step:
+        dT = step
+    elif dT < -step:
+        dT = -step
+    T_r += dT
+    state[TS_TRAMP] = T_r
+    return T_r
+
+
+def speed_command(state, tp, T_r, omega_wheel, V):
+    """The speed PI's torque [Nm], in [−T_max, T_r⁺] (cruise control: it never asks for more than the
+    ramped demand), with clamping anti-windup (the integrator only integrates back into the range)."""
+    v = V if tp.speed_on_vehicle > 0.5 else tp.r * omega_wheel
+    e = tp.v_ref - v
+    T_sp = tp.kp_speed * e + state[TS_XSPEED]
+    upper = T_r if T_r > 0.0 else 0.0
+    lower = -tp.T_max
+    if T_sp > upper:
+        T_sp = upper
+        if e < 0.0:
+            state[TS_XSPEED] += tp.T_s * tp.ki_speed * e
+    elif T_sp < lower:
+        T_sp = lower
+        if e > 0.0:
+            state[TS_XSPEED] += tp.T_s * tp.ki_speed * e
+    else:
+        state[TS_XSPEED] += tp.T_s * tp.ki_speed * e
+    return T_sp
+
+
+def traction_step(state, tp, omega_wheel, V, out):
+    """One sample of traction control: torque demand with a ramp, optional speed PI, anti-slip.
+
+    ``state`` (:data:`TRACTION_STATE_NAMES`) is updated in place; ``tp`` a
+    :class:`TractionConstants`; ``omega_wheel`` [rad/s] the measured wheel speed, ``V`` [m/s] the
+    vehicle speed. Writes ``out`` (:data:`TRACTION_OUT_NAMES`); ``out[TO_TREF]`` is the motor-torque
+    reference [Nm] for :func:`~electric.current_control.foc_step`. Nothing is allocated.
+    """
+    T_r = ramped_demand(state, tp)
+    T_cmd = speed_command(state, tp, T_r, omega_wheel, V) if tp.speed_control > 0.5 else T_r
+    if T_cmd > tp.T_max:
+        T_cmd = tp.T_max
+    elif T_cmd < -tp.T_max:
+        T_cmd = -tp.T_max
+
+    # anti-slip (electric.antislip): creep and rim acceleration against thresholds
+    creep = wheel_creep(tp, omega_wheel, V)
+    accel = rim_acceleration(tp, omega_wheel, state[TS_WPREV], state[TS_STARTED])
+    state[TS_WPREV] = omega_wheel
+    state[TS_STARTED] = 1.0
+    k, slipping = antislip_factor(tp, state[TS_KAS], creep, accel)
+    state[TS_KAS] = k
+
+    out[TO_TREF] = antislip_torque(T_cmd, k)
+    out[TO_CREEP] = creep
+    out[TO_ACCEL] = accel
+    out[TO_SLIP] = slipping
+    out[TO_TCMD] = T_cmd
+
+
+#: the steps :func:`traction_step` calls besides the anti-slip's (``electric.jitable``)
+HOT_PATH = (ramped_demand, speed_command)
+
+
+def traction_initial_state(state, T_start=0.0):
+    """Reset the traction state: ramp at ``T_start`` [Nm], integrator 0, torque factor 1."""
+    state[TS_TRAMP] = T_start
+    state[TS_XSPEED] = 0.0
+    state[TS_KAS] = 1.0
+    state[TS_WPREV] = 0.0
+    state[TS_STARTED] = 0.0
+
+
+# ================================================================================================
+# Python-level wrapper for users' own scripts
+# ================================================================================================
+@dataclass(frozen=True)
+class TractionInputs:
+    """Inputs of traction control: measured wheel speed [rad/s] and vehicle speed [m/s]."""
+
+    omega_wheel: float
+    V: float
+
+
+@dataclass(frozen=True)
+class TractionOutputs:
+    """Outputs of traction control (:data:`TRACTION_OUT_NAMES`): torque reference [Nm], creep,
+    rim acceleration [m/s²], slipping flag, command before anti-slip [Nm]."""
+
+    T_ref: float
+    creep: float
+    rim_accel: float
+    slipping: float
+    T_command: float
+
+
+@dataclass(frozen=True)
+class TractionState:
+    """Traction-control states (:data:`TRACTION_STATE_NAMES`)."""
+
+    T_ramped: float
+    x_speed: float
+    k_antislip: float
+    omega_wheel_prev: float
+    started: float
+
+
+assert tuple(TractionOutputs.__dataclass_fields__) == TRACTION_OUT_NAMES
+assert tuple(TractionState.__dataclass_fields__) == TRACTION_STATE_NAMES
+
+
+class TractionController:
+    """Traction control for scripts: ``sample(omega_wheel, V)`` → motor-torque reference [Nm]."""
+
+    def __init__(self, control: TractionControl, T_s: float):
+        self.control = control
+        self.tp = traction_constants(control, T_s)
+        self.state = np.zeros(N_TRACTION_STATE)
+        self.out = np.zeros(N_TRACTION_OUT)
+        self.reset()
+
+    def reset(self, T_start=0.0):
+        traction_initial_state(self.state, T_start)
+        self.out[:] = 0.0
+
+    def sample(self, omega_wheel, V):
+        """Run one sample; returns the motor-torque reference [Nm]."""
+        traction_step(self.state, self.tp, omega_wheel, V, self.out)
+        return float(self.out[TO_TREF])
+
+    def step(self, inputs: TractionInputs) -> TractionOutputs:
+        self.sample(inputs.omega_wheel, inputs.V)
+        return self.outputs()
+
+    def outputs(self) -> TractionOutputs:
+        return TractionOutputs(*self.out.tolist())
+
+    def states(self) -> TractionState:
+        return TractionState(*self.state.tolist())
