@@ -1,7 +1,7 @@
 """Inverter, field-oriented control and traction control against closed forms and motulator 0.5.0.
 
 Closed forms are written out here from the machine's data (power-invariant αβ, MODEL-NOTES 3), not
-taken from ``electric.foc``: main inductance M = 3/2·Lm, Lrr = Lr + Lm/2, rotor-flux orientation
+taken from ``electric.current_control``: main inductance M = 3/2·Lm, Lrr = Lr + Lm/2, rotor-flux orientation
 i_d = ψ_r/M, T = p·(M/Lrr)·ψ_r·i_q.
 """
 import math
@@ -10,13 +10,15 @@ import numpy as np
 import pytest
 from numba import njit
 
-from electric import InductionMotor
+from electric import (N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT, N_TRACTION_STATE, FieldOrientedController,
+                      InductionMotor, SupplyFOC, TractionControl, TractionController, check_foc, foc_constants,
+                      foc_magnetized_state, traction_constants, traction_initial_state)
+from electric.current_control import FO_PSI, FO_SAT, FO_TREF, FO_UA, FO_UB
 from electric.drive_sim import simulate_held_speed
-from electric.foc import (FO_PSI, FO_SAT, FO_TREF, FO_UA, FO_UB, N_FOC_OUT, N_FOC_STATE, N_TRACTION_OUT,
-                          N_TRACTION_STATE, TO_CREEP, TO_SLIP, TO_TREF, FieldOrientedController,
-                          SupplyFOC, TractionControl, TractionController, check_foc, foc_constants,
-                          foc_magnetized_state, foc_step, pwm_voltage, traction_constants,
-                          traction_initial_state, traction_step)
+from electric.inverter import phase_references, symbolic_pwm_voltage
+# from electric.jitable: importing it lets numba compile these (their steps registered with numba)
+from electric.jitable import foc_step, pwm_voltage, traction_step
+from electric.traction_control import TO_CREEP, TO_SLIP, TO_TREF
 
 MOTOR = InductionMotor()
 P = 4
@@ -339,6 +341,23 @@ def test_motulator_default_design_agrees_in_steady_state_and_rises_faster_for_a_
 def test_check_foc_refuses_bad_set_ups_naming_the_parameter(kwargs, h, omega, words):
     with pytest.raises(ValueError, match=words):
         check_foc(SupplyFOC(**kwargs), MOTOR, h, omega)
+
+
+
+def test_symbolic_pwm_is_the_compiled_pwm_at_every_time():
+    """The Exudyn motor's symbolic PWM (carrier at its own stage times, legs' references held as reals) gives
+    the switched voltage of pwm_voltage, bit for bit, in the linear range and beyond it."""
+    esym = pytest.importorskip("exudyn").symbolic
+    u_dc, f_sw = SupplyFOC().u_dc, 1000.0
+    rng = np.random.default_rng(3)
+    t = esym.Real("t", 0.0)
+    times = np.concatenate([rng.uniform(0.0, 0.02, 300), np.arange(0.0, 0.005, 0.25 / f_sw)])
+    for ua, ub in rng.uniform(-4500.0, 4500.0, (12, 2)):
+        m = [esym.Real(f"m{i}", v) for i, v in enumerate(phase_references(ua, ub, u_dc))]
+        u_alpha, u_beta = symbolic_pwm_voltage(t, *m, u_dc, f_sw, esym)
+        for tt in times:
+            t.SetValue(tt)
+            assert (u_alpha.Evaluate(), u_beta.Evaluate()) == pwm_voltage(tt, ua, ub, u_dc, f_sw)
 
 
 @pytest.mark.parametrize("kwargs, words", [

@@ -18,18 +18,23 @@ def _rel(files):
     return {str(f.relative_to(numba_cache.ROOT)) for f in files}
 
 
+# the inverter-fed supply's rooms that compiled code is built from (electric.jitable registers their steps)
+FOC_ROOMS = ("electric/jitable.py", "electric/current_control.py", "electric/traction_control.py",
+             "electric/antislip.py", "electric/inverter.py", "electric/supply.py")
+
+
 def test_the_kernels_sources_are_the_files_their_compiled_code_comes_from():
     files = _rel(numba_cache.source_files((ROOT / "models" / "kernels.py").resolve()))
     # what the RK4 kernels compile, read from their code by hand: the laws, the contact, the motor, the FOC,
     # the compiled wrappers, the state limits of the divergence check
     needed = {"models/kernels.py", "models/compiled.py", "models/adhesion.py", "models/contact.py",
-              "models/results.py", "electric/motor.py", "electric/foc.py"}
+              "models/results.py", "electric/motor.py", *FOC_ROOMS}
     assert needed <= files
     # the studies and the command line feed no compiled code: editing them must not recompile the kernels
     assert not {"models/cli.py", "models/reference.py", "models/analysis/sweep.py"} & files
     compiled = _rel(numba_cache.source_files((ROOT / "models" / "compiled.py").resolve()))
     assert compiled == {"models/compiled.py", "models/numba_cache.py", "models/adhesion.py", "models/contact.py",
-                        "electric/motor.py", "electric/foc.py"}
+                        "electric/motor.py", *FOC_ROOMS}
 
 
 def test_the_import_lines_are_read_as_python_reads_them(tmp_path, monkeypatch):
