@@ -81,9 +81,8 @@ import warnings
 from dataclasses import dataclass
 from typing import NamedTuple
 
-import numpy as np
-
 from .inverter import limit_voltage, limit_voltage_flagged
+from .sampled import SampledController, check_layout
 from .supply import SupplyFOC, check_positive
 
 # ================================================================================================
@@ -498,11 +497,11 @@ class FocState:
     u_beta_prev: float
 
 
-assert tuple(FocOutputs.__dataclass_fields__) == FOC_OUT_NAMES
-assert tuple(FocState.__dataclass_fields__) == FOC_STATE_NAMES
+check_layout(FocOutputs, FOC_OUT_NAMES)
+check_layout(FocState, FOC_STATE_NAMES)
 
 
-class FieldOrientedController:
+class FieldOrientedController(SampledController):
     """Sampled-data rotor-flux-oriented controller for scripts: ``reset()``, then at each sample
     instant ``sample(i_s_alpha, i_s_beta, omega_motor, T_ref)`` → voltage to hold for ``T_s``.
 
@@ -510,11 +509,13 @@ class FieldOrientedController:
     :data:`FOC_STATE_NAMES`, :data:`FOC_OUT_NAMES`), ``cp`` the :class:`FocConstants`.
     """
 
+    State = FocState
+    Outputs = FocOutputs
+
     def __init__(self, supply: SupplyFOC, motor):
+        super().__init__()
         self.supply = supply
         self.cp = foc_constants(supply, motor)
-        self.state = np.zeros(N_FOC_STATE)
-        self.out = np.zeros(N_FOC_OUT)
 
     @property
     def T_s(self):
@@ -536,11 +537,3 @@ class FieldOrientedController:
         """Run one sample from a :class:`FocInputs`; returns all outputs."""
         self.sample(inputs.i_s_alpha, inputs.i_s_beta, inputs.omega_motor, inputs.T_ref)
         return self.outputs()
-
-    def outputs(self) -> FocOutputs:
-        """The last sample's outputs."""
-        return FocOutputs(*self.out.tolist())
-
-    def states(self) -> FocState:
-        """A snapshot of the states."""
-        return FocState(*self.state.tolist())

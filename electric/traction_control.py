@@ -15,9 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-import numpy as np
-
 from .antislip import antislip_factor, antislip_torque, rim_acceleration, wheel_creep
+from .sampled import SampledController, check_layout
 from .supply import check_positive
 
 
@@ -270,18 +269,20 @@ class TractionState:
     started: float
 
 
-assert tuple(TractionOutputs.__dataclass_fields__) == TRACTION_OUT_NAMES
-assert tuple(TractionState.__dataclass_fields__) == TRACTION_STATE_NAMES
+check_layout(TractionOutputs, TRACTION_OUT_NAMES)
+check_layout(TractionState, TRACTION_STATE_NAMES)
 
 
-class TractionController:
+class TractionController(SampledController):
     """Traction control for scripts: ``sample(omega_wheel, V)`` → motor-torque reference [Nm]."""
 
+    State = TractionState
+    Outputs = TractionOutputs
+
     def __init__(self, control: TractionControl, T_s: float):
+        super().__init__()
         self.control = control
         self.tp = traction_constants(control, T_s)
-        self.state = np.zeros(N_TRACTION_STATE)
-        self.out = np.zeros(N_TRACTION_OUT)
         self.reset()
 
     def reset(self, T_start=0.0):
@@ -296,9 +297,3 @@ class TractionController:
     def step(self, inputs: TractionInputs) -> TractionOutputs:
         self.sample(inputs.omega_wheel, inputs.V)
         return self.outputs()
-
-    def outputs(self) -> TractionOutputs:
-        return TractionOutputs(*self.out.tolist())
-
-    def states(self) -> TractionState:
-        return TractionState(*self.state.tolist())
