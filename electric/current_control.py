@@ -85,6 +85,7 @@ from .inverter import limit_voltage, limit_voltage_flagged
 from .sampled import SampledController, check_layout
 from .supply import SupplyFOC, check_positive
 
+
 # ================================================================================================
 # Constants for the hot path
 # ================================================================================================
