@@ -20,7 +20,7 @@ def _rel(files):
 
 # the inverter-fed supply's rooms that compiled code is built from (electric.jitable registers their steps)
 FOC_ROOMS = ("electric/jitable.py", "electric/current_control.py", "electric/traction_control.py",
-             "electric/antislip.py", "electric/inverter.py", "electric/supply.py")
+             "electric/antislip.py", "electric/inverter.py", "electric/supply.py", "electric/sampled.py")
 
 
 def test_the_kernels_sources_are_the_files_their_compiled_code_comes_from():
