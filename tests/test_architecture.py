@@ -124,11 +124,12 @@ def test_the_graph_sees_the_modules_it_should():
 
 def test_a_name_imported_from_a_package_counts_as_its_module():
     """``from .exudyn_drive import add_drive`` depends on the module that defines it, so that a cycle
-    through a package's re-exports is still a cycle; ``from electric import foc_step`` likewise."""
+    through a package's re-exports is still a cycle; ``from electric import foc_step`` likewise (its home is
+    ``electric.current_control``)."""
     graph = _graph()
     assert {"models.exudyn_drive.builder", "models.exudyn_drive.linearization"} <= graph["models.vehicle"]
     assert "models.exudyn_drive.sensors" in graph["models.exudyn_solver"]
-    assert "electric.foc" in graph["models.exudyn_drive.controller"]
+    assert "electric.current_control" in graph["models.exudyn_drive.controller"]  # foc_step, via electric
 
 
 def test_no_import_cycles():
