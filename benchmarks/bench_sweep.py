@@ -3,9 +3,9 @@ included) for 512 variants × 1 s on 2 processes, and in-process sweeps of 64 va
 time (``run_sweep(batch=False)``), on 1 and 2 processes. Start-up: the whole command for 2 variants × 0.01 s
 (interpreter, imports, the kernel loaded from numba's cache, checks, writing), and ``wheelset-drive --help``.
 The floor of any numba-based command is measured beside them: a Python process that imports numpy and numba
-and calls one trivial function from numba's disk cache (numba's import and its target initialisation): as any
-numba program runs, and without numba's BLAS probe (which imports scipy.linalg where scipy is installed) and
-Python's teardown at exit, both of which the command line avoids (models/cli.py).
+and calls one trivial function from numba's disk cache (numba's import, its target initialisation, its BLAS
+probe, which imports scipy.linalg where scipy is installed, and Python's teardown at exit), as any numba
+program runs; the command runs the same way (``sys.exit(main())``).
 The commands run with Python's bytecode cache on, as an installed package does (``PYTHONDONTWRITEBYTECODE`` is
 dropped from their environment: with it, Python recompiles the package's modules on every start, 0.05 s).
 
@@ -52,14 +52,9 @@ def main():
                                                "def one(x):\n    return x + 1.0\n\n\none(1.0)\n")
     floor = [sys.executable, str(Path(floor_dir, "numba_floor.py"))]
     subprocess.run(floor, check=True)  # compile into the cache
-    # the same without numba's BLAS probe (scipy.linalg made unimportable) and without Python's teardown
-    # (os._exit): what the command line does too (models/cli.py: _DeferNumbaBlasProbe, run)
-    floor_nb = [sys.executable, "-c", "import os, sys; sys.modules['scipy'] = None; sys.path.insert(0, "
-                f"{floor_dir!r}); import numba_floor; os._exit(0)"]
     cases = {f"command, {16 * n_c} variants, --jobs 2": None, "start-up: command, 2 variants x 0.01 s": startup,
              "start-up: wheelset-drive --help": helps,
-             "start-up floor: numpy + numba + one cached function": floor,
-             "start-up floor, without the BLAS probe and the teardown": floor_nb}
+             "start-up floor: numpy + numba + one cached function": floor}
     for batch in (True, False):
         for jobs in (1, 2):
             cases[f"in-process, 64 variants, {'batched' if batch else 'one at a time'}, {jobs} process(es)"] = (batch, jobs)
@@ -71,7 +66,7 @@ def main():
             t0 = time.perf_counter()
             if how is None:
                 subprocess.run(cmd + ["--out", d], check=True, cwd=ROOT, stdout=subprocess.DEVNULL, env=env)
-            elif how is helps or how is floor or how is floor_nb:
+            elif how is helps or how is floor:
                 subprocess.run(how, check=True, cwd=ROOT, stdout=subprocess.DEVNULL, env=env)
             elif how is startup:
                 subprocess.run(startup + ["--out", d], check=True, cwd=ROOT, stdout=subprocess.DEVNULL, env=env)
@@ -91,9 +86,8 @@ def main():
         n = 16 * n_c if cases[name] is None else 64
         print(f"{name:58s} {m:6.2f} s  {n / m:6.1f} variants/s  (runs: {runs})")
     start = statistics.median(times["start-up: command, 2 variants x 0.01 s"])
-    bottom = statistics.median(times["start-up floor, without the BLAS probe and the teardown"])
-    print(f"start-up of the command / the floor without the BLAS probe and the teardown: {start / bottom:.2f} "
-          f"({start - bottom:.2f} s the command's own)")
+    bottom = statistics.median(times["start-up floor: numpy + numba + one cached function"])
+    print(f"start-up of the command / the floor: {start / bottom:.2f} ({start - bottom:.2f} s the command's own)")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import atexit
 import math
 import os
 import sys
@@ -401,70 +400,9 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
-class _DeferNumbaBlasProbe:
-    """Keeps numba from importing scipy.linalg when it loads its first kernel: 0.15-0.2 s of a short command's
-    start-up (``benchmarks/bench_sweep.py``).
-
-    numba's ``numba.np.arraymath`` probes for BLAS once, when it is imported (at numba's first compile or cache
-    load), by importing ``scipy.linalg.cython_blas``. The flag it sets only chooses between BLAS and a plain loop
-    inside ``np.correlate``/``np.convolve``, which no kernel of this package uses; ``np.dot`` and ``np.linalg``
-    look for scipy at their own compile time, and still find it, since the probe is put back right after.
-
-    An import hook (``sys.meta_path``) that acts only when ``numba.np.arraymath`` is imported, so commands that
-    never compile do not import numba; it wraps that module's loader and removes itself. Installed by
-    :func:`main`: in the command-line process, and in a process that calls :func:`main` itself (the tests);
-    where the package is only imported as a library, numba is left as it is."""
-
-    def find_spec(self, name, path=None, target=None):
-        if name != "numba.np.arraymath":
-            return None
-        sys.meta_path.remove(self)
-        import importlib.util
-        spec = importlib.util.find_spec(name)
-        if spec is None or not hasattr(spec.loader, "exec_module") or "scipy.linalg" in sys.modules:
-            return spec  # nothing to save (scipy is loaded anyway), or a loader this hook does not know
-        spec.loader = _ProbeDeferringLoader(spec.loader)
-        return spec
-
-    @classmethod
-    def install(cls):
-        if "numba.np.arraymath" not in sys.modules and not any(isinstance(f, cls) for f in sys.meta_path):
-            sys.meta_path.insert(0, cls())
-
-
-class _ProbeDeferringLoader:
-    """The loader of ``numba.np.arraymath`` with numba's BLAS probe made to fail while the module runs (see
-    :class:`_DeferNumbaBlasProbe`); everything else is the real loader's."""
-
-    def __init__(self, loader):
-        self._loader = loader
-
-    def __getattr__(self, name):
-        return getattr(self._loader, name)
-
-    def create_module(self, spec):
-        return self._loader.create_module(spec)
-
-    def exec_module(self, module):
-        import numba.np.linalg as numba_linalg
-        probe = numba_linalg.ensure_blas
-
-        def no_probe():
-            raise ImportError("BLAS probe deferred by wheelset-drive")
-
-        numba_linalg.ensure_blas = no_probe
-        try:
-            self._loader.exec_module(module)
-        finally:
-            numba_linalg.ensure_blas = probe
-            if getattr(module, "ensure_blas", None) is no_probe:  # its own ``from numba.np.linalg import``
-                module.ensure_blas = probe
-
-
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    _DeferNumbaBlasProbe.install()
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():
@@ -491,39 +429,8 @@ def main(argv=None) -> int:
 
 
 def run() -> None:
-    """The ``wheelset-drive`` console script: :func:`main`, then a fast exit.
-
-    Python's teardown of a process that has loaded numba (freeing every module and compiled library) takes
-    0.1-0.14 s, a fifth of a short command (measured with ``benchmarks/bench_sweep.py``). Every file a command
-    writes is closed when :func:`main` returns, so the exit handlers run (``atexit``: logging, multiprocessing,
-    numba's, matplotlib's), stdout and stderr are flushed, and the process ends with ``os._exit``, without the
-    teardown. The normal way out is taken instead, with Python's own messages and exit codes, for an exception
-    that escapes :func:`main` (a bug), under a profiler, tracer or debugger, with a thread still running, and
-    when a flush fails (a closed pipe, a full disk)."""
-    code = main()
-    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)  # CPython's own, the one sys.exit would run
-    if run_exit_handlers is None or _observed() or not (code is None or isinstance(code, int)):
-        sys.exit(code)
-    run_exit_handlers()  # they are cleared once run: a sys.exit below does not run them twice
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except (OSError, ValueError):
-        sys.exit(code)  # Python reports it and sets its own exit status (120)
-    os._exit(code or 0)
-
-
-def _observed() -> bool:
-    """Whether a profiler, tracer or debugger is attached (they write their data at exit) or a thread other
-    than the main one is still running (the normal exit waits for it)."""
-    import threading
-    if sys.getprofile() is not None or sys.gettrace() is not None:
-        return True
-    monitoring = getattr(sys, "monitoring", None)  # Python 3.12+: cProfile, coverage and pdb register here
-    if monitoring is not None and any(monitoring.get_tool(tool) is not None for tool in range(6)):
-        return True
-    main_thread = threading.main_thread()
-    return any(t is not main_thread and t.is_alive() and not t.daemon for t in threading.enumerate())
+    """The ``wheelset-drive`` console script."""
+    sys.exit(main())
 
 
 if __name__ == "__main__":

@@ -89,38 +89,9 @@ def test_simulate_with_exudyn_solvers_gives_the_reference_columns(tmp_path, solv
     assert np.max(np.abs(a["omega_motor"] - b["omega_motor"])) < tol * 100
 
 
-def test_the_command_line_loads_its_kernels_without_scipy_and_numba_linalg_still_works():
-    """models.cli defers numba's BLAS probe (0.2 s of start-up): the kernel loads without importing
-    scipy.linalg, and a numba function using np.dot still compiles and agrees with numpy afterwards."""
-    import subprocess
-    import sys
-    code = (
-        "import sys\n"
-        "from models.cli import _DeferNumbaBlasProbe\n"
-        "_DeferNumbaBlasProbe.install()\n"
-        "from models import loads_config, simulate\n"
-        "r = simulate(loads_config('', ['simulation.t_end=0.01']), 'reference', progress=False)\n"
-        "print('scipy.linalg after the kernel:', 'scipy.linalg' in sys.modules)\n"
-        "import numpy as np\n"
-        "from numba import njit\n"
-        "dot = njit(lambda a, b: np.dot(a, b))\n"
-        "a = np.arange(1.0, 5.0)\n"
-        "print('dot:', dot(a, a), float(a @ a))\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr
-    lines = dict(line.split(": ", 1) for line in out.stdout.splitlines() if ": " in line)
-    try:
-        import scipy  # noqa: F401  (the probe matters only where scipy is installed)
-        assert lines["scipy.linalg after the kernel"] == "False"
-    except ImportError:
-        pass
-    got, expected = lines["dot"].split()
-    assert float(got) == float(expected) == 30.0
-
-
-def test_the_console_script_exits_fast_with_its_code_and_complete_files(tmp_path):
-    """models.cli.run ends the process with os._exit after main: the exit code, the printed lines and the
-    files written must be those of a normal exit, and the exit handlers must still run."""
+def test_the_console_script_exits_with_mains_code_and_complete_files(tmp_path):
+    """models.cli.run, the console script: the exit code is main's, the printed lines reach the pipe, the
+    files written are complete and the exit handlers run."""
     import subprocess
     import sys
     marker = tmp_path / "atexit_ran"
