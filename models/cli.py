@@ -15,70 +15,37 @@ from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
 
 
-def cmd_simulate_vehicle(args, overrides) -> int:
-    """``simulate`` of a vehicle config (``[locomotive]`` + ``[[axle]]``, docs/vehicle.md)."""
-    import json
-
-    from .checks import check_run
-    from .output import atomic_write
-    from .vehicle import load_vehicle_config, simulate_vehicle, vehicle_summary, write_vehicle_csv
-    vehicle = load_vehicle_config(args.config, overrides)
-    solver = args.solver or vehicle.axles[0].simulation.solver
-    out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
-    prepare_out(out_dir, args.force, inputs=[args.config])
-    for p in vehicle.axles:
-        check_run(p, solver, allow_large=args.allow_large, emit=False)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    from .vehicle import VehicleDiverged
-    try:
-        cols, data, energies, wall = simulate_vehicle(vehicle, solver)
-    except VehicleDiverged as exc:
-        write_vehicle_csv(out_dir / "timeseries.csv", *exc.result[:2])
-        print(f"error: {exc}\npartial time series written to {out_dir}/timeseries.csv", file=sys.stderr)
-        return 1
-    except RuntimeError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    write_vehicle_csv(out_dir / "timeseries.csv", cols, data)
-    atomic_write(out_dir / "config.toml", Path(args.config).read_text(encoding="utf-8"))
-    summary = vehicle_summary(vehicle, cols, data, energies, solver, wall)
-    atomic_write(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
-    print(f"{solver}: {vehicle.arrangement or list(vehicle.bogies)}, {vehicle.n_axles} driven axles, "
-          f"{vehicle.mass / 1e3:g} t, to t = {summary['t_end_s']:g} s in {wall:.3f} s wall")
-    print(f"V: {summary['V_start_m_s']:.4g} -> {summary['V_end_m_s']:.4g} m/s; E_el per axle [kWs]: "
-          + ", ".join(f"{e:.1f}" for e in summary["E_el_kWs"]))
-    for k in range(vehicle.n_axles):
-        a = summary[f"axle{k + 1}"]
-        print(f"  axle{k + 1}: twist amplitude (last 20 %) {a['twist_amplitude_rad']:.4g} rad, mean creep "
-              f"{a['slip_l_mean']:.4f}")
-    print(f"written: {out_dir}/timeseries.csv, config.toml, summary.json")
-    return 0
-
-
-def _is_vehicle_config(path) -> bool:
+def _load_simulate_config(args):
+    """The parameters of ``simulate``'s config: a ``DriveParameters``, or for a vehicle config
+    (``[locomotive]`` + ``[[axle]]``, docs/vehicle.md) a ``VehicleParameters``; ``--solver`` as
+    ``simulation.solver``."""
     import tomllib
 
     from .parameters import read_input_file
-    from .vehicle import is_vehicle_config
+    overrides = list(args.set or [])
+    if args.solver:
+        overrides.append(f'simulation.solver="{args.solver}"')
     try:
-        return is_vehicle_config(tomllib.loads(read_input_file(Path(path)).decode("utf-8")))
+        data = tomllib.loads(read_input_file(Path(args.config)).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError):
-        return False  # load_config gives the precise message
+        data = {}  # load_config gives the precise message
+    from .vehicle import is_vehicle_config, vehicle_from_dict
+    if is_vehicle_config(data):
+        return vehicle_from_dict(data, overrides)
+    return load_config(args.config, overrides)
 
 
 def cmd_simulate(args) -> int:
+    from .checks import check_run
     from .simulate import SimulationDiverged, simulate
 
-    overrides = list(args.set or [])
-    if _is_vehicle_config(args.config):
-        return cmd_simulate_vehicle(args, overrides)
-    if args.solver:
-        overrides.append(f'simulation.solver="{args.solver}"')
-    params = load_config(args.config, overrides)
+    params = _load_simulate_config(args)
+    drives = getattr(params, "axles", (params,))
     out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result
-    from .checks import check_run
-    check_run(params, allow_large=args.allow_large, stream_dir=out_dir, emit=False)  # refusals before mkdir
+    for p in drives:  # refusals before mkdir (a vehicle's series is not streamed)
+        check_run(p, params.simulation.solver, allow_large=args.allow_large,
+                  stream_dir=out_dir if p is params else None, emit=False)
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
         result = simulate(params, progress=not args.quiet, allow_large=args.allow_large,
@@ -89,24 +56,35 @@ def cmd_simulate(args) -> int:
         return 1
     write_run(out_dir, result)
     written = "timeseries.csv, config.toml, summary.json"
-    if not args.no_plot and "timeseries_file" not in result.extra:  # a streamed run's series is not in memory
-        from .analysis.figures import overview
+    if not args.no_plot and "timeseries_file" not in result.extra and not result.timeseries.drive_names:
+        from .analysis.figures import overview  # a streamed run's series is not in memory
         overview(result.timeseries, out_dir / "overview.png", f"{Path(args.config).name}: {result.solver}", params)
         written += ", overview.png"
     s = result.summary()
     print(f"{s['solver']}: {s['steps']} steps of h = {s['h_s']:g} s to t = {s['t_end_s']:g} s "
           f"in {s['wall_time_s']:.3f} s wall")
     print(f"P_el = {s['P_el_kW']:.3f} kW (mean power, Eq. 7), E_el = {s['E_el_kWs']:.3f} kWs")
-    if "twist_amplitude_rad" in s:
-        freq = s["twist_frequency_Hz"]
-        print(f"twist amplitude (last 20 %) = {s['twist_amplitude_rad']:.4g} rad at "
-              + (f"{freq:.1f} Hz" if freq is not None else "(frequency not reported: aliased)")
-              + f"; mean creep {s['slip_l_mean']:.4f}")
-        for note in ("twist_frequency_note", "twist_amplitude_note"):
-            if note in s:
-                print(f"  note: {s[note]}")
+    if result.timeseries.drive_names:
+        print(f"vehicle: {s['arrangement']}, {s['axles']} driven axles, {s['mass_kg'] / 1e3:g} t, "
+              f"V {s['V_start_m_s']:.4g} -> {s['V_end_m_s']:.4g} m/s")
+    for name, figures in [(name, s[name]) for name in result.timeseries.drive_names] or [("", s)]:
+        _print_twist(f"{name}: " if name else "", figures)
     print(f"written: {out_dir}/{written}")
     return 0
+
+
+def _print_twist(label, s):
+    """The twist and creep lines of a drive's summary figures ``s``."""
+    if "twist_amplitude_rad" not in s:
+        return
+    freq = s["twist_frequency_Hz"]
+    energy = f"E_el {s['E_el_kWs']:.1f} kWs, " if label else ""
+    print(f"{label}{energy}twist amplitude (last 20 %) = {s['twist_amplitude_rad']:.4g} rad at "
+          + (f"{freq:.1f} Hz" if freq is not None else "(frequency not reported: aliased)")
+          + f"; mean creep {s['slip_l_mean']:.4f}")
+    for note in ("twist_frequency_note", "twist_amplitude_note"):
+        if note in s:
+            print(f"  note: {s[note]}")
 
 
 def cmd_paper(args) -> int:

@@ -5,16 +5,16 @@ reference model."""
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 import exudyn as exu
 
-from .exudyn_drive import add_drive, add_vehicle_mass, sensor_data, settings_for, timeseries_from_sensors
+from .exudyn_drive import (add_drive, add_vehicle_mass, sensor_data, sensor_states, settings_for,
+                           timeseries_from_sensors)
 from .exudyn_drive.motor import _Diverged
-from .exudyn_drive.sensors import _states
-from .results import STATE_LIMITS, Progress, SimulationDiverged, SimulationResult, run_steps
-from .timeseries import STATES, TimeSeries
+from .results import Progress, SimulationResult, first_bad_row, run_steps
 
 # ----------------------------------------------------------------------------------------------
 # Solvers
@@ -24,20 +24,6 @@ SOLVER_FORMS = {"exudyn-rk4": ("reduced", exu.DynamicSolverType.RK44),
 
 
 CHUNK_SECONDS = 0.5  # simulated time per SolveDynamic call: progress and divergence checks in between
-
-
-def _first_bad_row(states, relaxed):
-    """(row, state name, value) of the first non-finite or unphysical state, or None; the bounds are
-    the reference model's. Without relaxation the creep torques are not states and are not checked."""
-    cols = [j for j in range(len(STATES)) if relaxed or STATES[j] not in ("T_creep_l", "T_creep_r")]
-    with np.errstate(invalid="ignore"):
-        bad = ~(np.abs(states[:, cols]) <= STATE_LIMITS[cols])  # NaN compares False: bad
-    rows = np.nonzero(bad.any(axis=1))[0]
-    if not rows.size:
-        return None
-    i = int(rows[0])
-    j = cols[int(np.argmax(bad[i]))]
-    return i, STATES[j], float(states[i, j])
 
 
 def solver_settings(items, solver, write_period):
@@ -76,70 +62,87 @@ def solve_piece(mbs, ss, solver_type, step0, n, h):
     return None
 
 
-def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic", motor="charges"):
-    """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference.
+@dataclass
+class PiecewiseRun:
+    """What :func:`solve_in_pieces` gives: each drive's sensor data over the whole run (``sensor_data``
+    format, front first), why the run stopped early (None if it did not) and the wall time of the solve [s]."""
 
-    The run is solved in pieces of ``CHUNK_SECONDS`` (``updateInitialValues`` carries the state over;
-    RK4 is a one-step method, so the result is the same), which gives progress and a divergence check
-    without any per-step Python call. ``motor``: ``"charges"`` (symbolic, fast) or ``"ode1"`` (Python)."""
-    gear, solver_type = SOLVER_FORMS[solver]
-    sim = params.simulation
-    relaxed = params.track.relaxation_length > 0
-    n_steps, stride = run_steps(params)
-    bar = Progress(solver, n_steps, enabled=progress)
+    data: list
+    failure: str | None
+    wall_time: float
 
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    vehicle = add_vehicle_mass(mbs, params)[0] if params.vehicle.mass > 0 else None
-    items = add_drive(mbs, params, gear=gear, creep_function=creep_function, motor=motor, vehicle_node=vehicle)
-    mbs.Assemble()
 
-    ss = solver_settings(items, solver, stride * sim.h)
-
-    chunk = max(stride, (int(round(CHUNK_SECONDS / sim.h)) // stride) * stride)
+def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, named=False) -> PiecewiseRun:
+    """Solve the assembled ``mbs`` for ``n_steps`` of ``h`` in pieces of ``CHUNK_SECONDS`` (the state
+    carried over by ``updateInitialValues``; RK4 is a one-step method, so the result is the same), with
+    sensors every ``stride`` steps. Between the pieces: ``progress.update`` and the divergence check of
+    every drive in ``drives`` (the explicit solver does not stop on NaN). ``named``: a failure names its
+    drive (``axle2: ...``)."""
+    ss = solver_settings(drives, solver, stride * h)
+    solver_type = SOLVER_FORMS[solver][1]
+    chunk = max(stride, (int(round(CHUNK_SECONDS / h)) // stride) * stride)
     pieces = []
     failure = None
     done = 0
     t0 = time.perf_counter()
     while done < n_steps and failure is None:
         n = min(chunk, n_steps - done)
-        failure = solve_piece(mbs, ss, solver_type, done, n, sim.h)
-        data = sensor_data(mbs, items)
+        failure = solve_piece(mbs, ss, solver_type, done, n, h)
+        data = [sensor_data(mbs, d) for d in drives]
         if pieces:  # each piece starts with the previous one's last row
-            data = {k: v[1:] for k, v in data.items()}
+            data = [{k: v[1:] for k, v in d.items()} for d in data]
         pieces.append(data)
         done += n
-        bar.update(done)
-        if failure is None:
-            _, t_piece, states = _states(data, params)
-            bad = _first_bad_row(states, relaxed)
+        if progress is not None:
+            progress.update(done)
+        for d, piece in zip(drives, data):
+            if failure is not None:
+                break
+            _, t_piece, states = sensor_states(piece, d.params)
+            bad = first_bad_row(states, d.params.track.relaxation_length > 0)
             if bad is not None:
-                failure = f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s"
+                failure = ((f"{d.name}: " if named else "")
+                           + f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s")
     wall = time.perf_counter() - t0
+    merged = [{key: np.concatenate([pc[k][key] for pc in pieces if len(pc[k][key])], axis=0) for key in pieces[0][k]}
+              for k in range(len(drives))]
+    return PiecewiseRun(merged, failure, wall)
+
+
+def implicit_jump_hint(params, ts):
+    """Why ``exudyn-implicit`` stopped near zero creep on a law with a jump there, and what to use instead;
+    "" where that is not the case."""
+    law = params.adhesion_law()
+    mu0 = law.mu(1e-12, 0.0)
+    if not len(ts) or mu0 <= 1e-3 or params.track.creep_regularization != 0 \
+            or min(abs(ts["slip_l"][-1]), abs(ts["slip_r"][-1])) >= 0.02:
+        return ""
+    return (f" (the creep was near zero, {ts['slip_l'][-1]:.3g} / {ts['slip_r'][-1]:.3g}: the {law.name!r} law "
+            f"jumps from -{mu0:.3g} to +{mu0:.3g} at zero creep, which Newton cannot pass; use exudyn-rk4 or "
+            f"reference, a Polach law, or track.creep_regularization > 0 (a law linear through zero creep)"
+            + (", or initial.currents = \"steady-state\" to avoid the direct-on-line transient)"
+               if params.initial.currents == "zero" and params.initial.state == "synchronous" else ")"))
+
+
+def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symbolic", motor="charges"):
+    """Run the drive of ``params`` alone with an Exudyn solver; same result type as the reference.
+
+    Solved by :func:`solve_in_pieces`, which gives progress and a divergence check without any per-step
+    Python call. ``motor``: ``"charges"`` (symbolic, fast) or ``"ode1"`` (Python)."""
+    gear = SOLVER_FORMS[solver][0]
+    n_steps, stride = run_steps(params)
+    bar = Progress(solver, n_steps, enabled=progress)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    vehicle = add_vehicle_mass(mbs, params)[0] if params.vehicle.mass > 0 else None
+    items = add_drive(mbs, params, gear=gear, creep_function=creep_function, motor=motor, vehicle_node=vehicle)
+    mbs.Assemble()
+    run = solve_in_pieces(mbs, [items], solver, n_steps, stride, params.simulation.h, progress=bar)
     bar.close()
-    merged = {k: np.concatenate([p[k] for p in pieces if len(p[k])], axis=0) for k in pieces[0]}
-    ts, E_el = timeseries_from_sensors(mbs, items, params, merged)
-    steps = n_steps
-    if failure is not None:
-        bad = _first_bad_row(ts.states(), relaxed)
-        if bad is not None:  # keep what is finite and physical
-            ts = TimeSeries(ts.data[:bad[0]])
-            E_el = float(merged["motor"][bad[0] - 1, 5]) if bad[0] else 0.0
-        steps = int(round(ts.t[-1] / sim.h)) if len(ts) else 0
-    result = SimulationResult(params, ts, solver, steps, wall, E_el)
-    if failure:
-        result.status = "diverged"
-        last = ts.t[-1] if len(ts) else 0.0
-        law = params.adhesion_law()
-        if solver == "exudyn-implicit" and len(ts) and law.mu(1e-12, 0.0) > 1e-3 \
-                and params.track.creep_regularization == 0 \
-                and min(abs(ts["slip_l"][-1]), abs(ts["slip_r"][-1])) < 0.02:
-            failure += (f" (the creep was near zero, {ts['slip_l'][-1]:.3g} / {ts['slip_r'][-1]:.3g}: the "
-                        f"{law.name!r} law jumps from -{law.mu(1e-12, 0.0):.3g} to +{law.mu(1e-12, 0.0):.3g} at "
-                        f"zero creep, which Newton cannot pass; use exudyn-rk4 or reference, a Polach law, or "
-                        f"track.creep_regularization > 0 (a law linear through zero creep)"
-                        + (", or initial.currents = \"steady-state\" to avoid the direct-on-line transient)"
-                           if params.initial.currents == "zero" and params.initial.state == "synchronous" else ")"))
-        result.message = (f"{solver} run diverged: {failure}; {len(ts)} rows up to t = {last:.6g} s are kept")
-        raise SimulationDiverged(result.message, result)
-    return result
+    ts, E_el = timeseries_from_sensors(mbs, items, params, run.data[0])
+    result = SimulationResult(params, ts, solver, n_steps, run.wall_time, E_el)
+    if run.failure is None:
+        return result
+    result.keep_physical_rows(lambda k, row: float(run.data[k]["motor"][row, 5]))
+    hint = implicit_jump_hint(params, result.timeseries) if solver == "exudyn-implicit" else ""
+    raise result.diverged(f"{solver} run diverged: {run.failure}{hint}")

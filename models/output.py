@@ -12,9 +12,13 @@ from .parameters import ConfigError
 
 
 def json_safe(value):
-    """``value`` with a non-finite float replaced by ``None`` (JSON has no NaN)."""
+    """``value`` with a non-finite float replaced by ``None`` (JSON has no NaN), also inside dicts and lists."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(json_safe(v) for v in value)
     return value
 
 
@@ -27,14 +31,15 @@ def atomic_write(path: Path, text: str) -> None:
 
 
 def write_run(out_dir: Path, result) -> None:
-    """Write ``timeseries.csv``, ``config.toml`` and ``summary.json`` of ``result`` into ``out_dir``."""
+    """Write ``timeseries.csv``, ``config.toml`` (the resolved parameters, ``to_toml``) and ``summary.json`` of
+    ``result`` (one drive's or a vehicle's) into ``out_dir``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     streamed = result.extra.get("timeseries_file")
     if streamed is None or Path(streamed).resolve() != (out_dir / "timeseries.csv").resolve():
         result.timeseries.write_csv(out_dir / "timeseries.csv")  # a streamed run has written it already
     (out_dir / "config.toml").write_text(result.params.to_toml(), encoding="utf-8")
-    summary = {k: json_safe(v) for k, v in result.summary().items()}
+    summary = json_safe(result.summary())
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
 
 

@@ -9,8 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parameters import DriveParameters
-from .timeseries import TimeSeries, dominant_frequency, twist_amplitude
+from .timeseries import STATES, TimeSeries, dominant_frequency, twist_amplitude
 
 #: A state beyond these bounds is a divergence, not physics: |φ̇| in rad/s, |i| in A, |φ| in rad.
 OMEGA_LIMIT = 1.0e4
@@ -22,6 +21,21 @@ SPEED_LIMIT = 1.0e3    # |V| [m/s]
 STATE_LIMITS = np.array([ANGLE_LIMIT] * 4 + [OMEGA_LIMIT] * 4 + [CURRENT_LIMIT] * 4 + [TORQUE_LIMIT] * 2
                         + [np.inf, SPEED_LIMIT])
 
+
+def first_bad_row(states, relaxed):
+    """(row, state name, value) of the first non-finite or unphysical state of ``states`` (n, 16), or None.
+    Without creep relaxation (``relaxed`` False) the creep torques are not states and are not checked."""
+    cols = [j for j in range(len(STATES)) if relaxed or STATES[j] not in ("T_creep_l", "T_creep_r")]
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(states[:, cols]) <= STATE_LIMITS[cols])  # NaN compares False: bad
+    rows = np.nonzero(bad.any(axis=1))[0]
+    if not rows.size:
+        return None
+    i = int(rows[0])
+    j = cols[int(np.argmax(bad[i]))]
+    return i, STATES[j], float(states[i, j])
+
+
 class SimulationDiverged(RuntimeError):
     """A run left the physical range. ``result`` holds everything computed up to then."""
 
@@ -32,9 +46,11 @@ class SimulationDiverged(RuntimeError):
 
 @dataclass
 class SimulationResult:
-    """A run's time series plus the figures no column holds."""
+    """A run's time series plus the figures no column holds: of one drive (``params`` a ``DriveParameters``)
+    or of a vehicle (a ``models.vehicle.VehicleParameters``, the series :func:`~models.timeseries.vehicle_columns`,
+    ``E_el`` the sum over its drives and ``E_el_drives`` each drive's, front first)."""
 
-    params: DriveParameters
+    params: object
     timeseries: TimeSeries
     solver: str
     steps: int
@@ -43,9 +59,11 @@ class SimulationResult:
     status: str = "ok"
     message: str = ""
     extra: dict = field(default_factory=dict)
+    E_el_drives: tuple = ()  # a vehicle's: each drive's ∫ p_el dt [J], in timeseries.drive_names order
 
     def summary(self) -> dict:
-        """Summary figures; ``P_el_kW`` is Eq. (7)'s mean power, ``E_el_kWs`` its integral."""
+        """Summary figures; ``P_el_kW`` is Eq. (7)'s mean power, ``E_el_kWs`` its integral. A vehicle's has
+        each drive's figures under its name (``summary()["axle1"]``)."""
         ts = self.timeseries
         t_run = float(ts.t[-1]) if len(ts) else 0.0
         out = {
@@ -58,19 +76,60 @@ class SimulationResult:
             "wall_time_s": self.wall_time,
             "E_el_kWs": self.E_el / 1e3,
             "P_el_kW": self.E_el / t_run / 1e3 if t_run > 0 else math.nan,
-            "V_m_per_s": self.params.V,
-            "s0": self.params.s0,
         }
-        if len(ts) >= 8:
-            out.update({
-                "twist_amplitude_rad": twist_amplitude(ts),
-                "twist_frequency_Hz": dominant_frequency(ts, "twist"),
-                "omega_motor_mean_rad_per_s": float(np.mean(ts["omega_motor"][len(ts) // 2:])),
-                "T_motor_mean_Nm": float(np.mean(ts["T_motor"][len(ts) // 2:])),
-                "slip_l_mean": float(np.mean(ts["slip_l"][len(ts) // 2:])),
-            })
-        out.update(self.extra)
+        if not ts.drive_names:
+            out.update({"V_m_per_s": self.params.V, "s0": self.params.s0, **drive_figures(ts)})
+        else:
+            v = self.params
+            out.update({"arrangement": v.arrangement or list(v.bogies), "axles": len(ts.drive_names),
+                        "mass_kg": v.mass, "V_start_m_s": float(ts["V"][0]) if len(ts) else math.nan,
+                        "V_end_m_s": float(ts["V"][-1]) if len(ts) else math.nan})
+            for name, E in zip(ts.drive_names, self.E_el_drives):
+                out[name] = {"E_el_kWs": E / 1e3, **drive_figures(ts.drive(name))}
+        for key, value in self.extra.items():  # a vehicle's flags per drive go into that drive's figures
+            if isinstance(value, dict) and isinstance(out.get(key), dict):
+                out[key].update(value)
+            else:
+                out[key] = value
         return out
+
+    def keep_physical_rows(self, energy_at):
+        """Cut the series to the rows before the first non-finite or unphysical state of any drive (a
+        diverged run keeps what is physical), with the energies and the step count of the last row kept;
+        ``energy_at(k, row)``: drive k's ∫p_el dt [J] at ``row`` of the series as it was."""
+        ts = self.timeseries
+        names = ts.drive_names
+        drives = [(ts.drive(n), p) for n, p in zip(names, self.params.axles)] if names else [(ts, self.params)]
+        keep = min(len(ts) if bad is None else bad[0] for bad in
+                   (first_bad_row(d.states(), p.track.relaxation_length > 0) for d, p in drives))
+        if keep < len(ts):
+            self.timeseries = ts = ts.rows(keep)
+            energies = tuple(energy_at(k, keep - 1) if keep else 0.0 for k in range(len(drives)))
+            self.E_el = sum(energies)
+            self.E_el_drives = energies if names else ()
+        self.steps = int(round(ts.t[-1] / self.params.simulation.h)) if len(ts) else 0
+
+    def diverged(self, why) -> SimulationDiverged:
+        """This result marked diverged with the message ``why`` and the rows kept, in the exception to raise."""
+        ts = self.timeseries
+        self.status = "diverged"
+        self.message = f"{why}; {len(ts)} rows up to t = {ts.t[-1] if len(ts) else 0.0:.6g} s are kept"
+        return SimulationDiverged(self.message, self)
+
+
+def drive_figures(ts: TimeSeries) -> dict:
+    """One drive's summary figures from its series: the twist's amplitude over the last 20 % and its dominant
+    frequency over the last half, and over the last half the mean motor speed, motor torque and creep."""
+    if len(ts) < 8:
+        return {}
+    half = len(ts) // 2
+    return {
+        "twist_amplitude_rad": twist_amplitude(ts),
+        "twist_frequency_Hz": dominant_frequency(ts, "twist"),
+        "omega_motor_mean_rad_per_s": float(np.mean(ts["omega_motor"][half:])),
+        "T_motor_mean_Nm": float(np.mean(ts["T_motor"][half:])),
+        "slip_l_mean": float(np.mean(ts["slip_l"][half:])),
+    }
 
 
 class Progress:

@@ -1,32 +1,43 @@
-"""One entry that runs a drive simulation with any solver: ``simulate(params, solver)``."""
+"""One entry that runs a drive or a vehicle with any solver: ``simulate(params, solver)``."""
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
 from .results import Progress, SimulationDiverged, SimulationResult
 
+if TYPE_CHECKING:
+    from .vehicle import VehicleParameters
+
 __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
 
-def simulate(params: DriveParameters, solver: str | None = None, progress: bool = True, *,
+def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
              allow_large: bool = False, timeseries_path=None) -> SimulationResult:
-    """Run ``params`` with ``solver`` (default ``params.simulation.solver``).
+    """Run ``params`` with ``solver`` (default ``params.simulation.solver``): one drive (a ``DriveParameters``)
+    or a vehicle of several (a ``models.vehicle.VehicleParameters``; its time series has the vehicle's
+    columns, docs/vehicle.md).
 
     Before any long work, ``models.checks.check_run`` refuses an h outside RK4's stability region and a
     run beyond the size limits (``allow_large`` lifts the documented limits, not the machine's memory),
     and warns (``DriveWarning``) of a step or output step too coarse for the modes; the summary then
-    flags what it cannot report. ``timeseries_path``: where the time series will be written; a reference
-    run too large for memory streams its rows there as it goes (``result.extra["timeseries_file"]``).
+    flags what it cannot report (a vehicle's: each drive checked alike, without the warnings, its flags under
+    its name). ``timeseries_path``: where the time series will be written; a reference run of one drive too
+    large for memory streams its rows there as it goes (``result.extra["timeseries_file"]``).
 
     Raises :class:`SimulationDiverged` (with the partial result) if the run leaves the physical range.
     """
     from pathlib import Path
 
     from .checks import check_run
-    if not isinstance(params, DriveParameters):
-        raise ConfigTypeError(f"simulate(params={params!r:.80}): params is a {type(params).__name__}; must be a "
-                              f"DriveParameters, e.g. load_config('runs/base.toml') or DriveParameters()")
+    is_drive = isinstance(params, DriveParameters)
+    if not is_drive:
+        from .vehicle import VehicleParameters, simulate_vehicle
+        if not isinstance(params, VehicleParameters):
+            raise ConfigTypeError(f"simulate(params={params!r:.80}): params is a {type(params).__name__}; must be a "
+                                  f"DriveParameters, e.g. load_config('runs/base.toml') or DriveParameters(), or a "
+                                  f"VehicleParameters, e.g. models.vehicle.load_vehicle_config('runs/locomotive_bobo.toml')")
     if solver is not None and not isinstance(solver, str):
         raise ConfigTypeError(f"simulate(solver={solver!r}): must be a str, one of {', '.join(SOLVERS)}, or None "
                               f"(simulation.solver)")
@@ -37,17 +48,26 @@ def simulate(params: DriveParameters, solver: str | None = None, progress: bool 
     solver = solver or params.simulation.solver
     if solver not in SOLVERS:
         raise ConfigError(f"solver {solver!r}: unknown; allowed: {', '.join(SOLVERS)}")
-    path = Path(timeseries_path) if timeseries_path is not None else None
-    check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
+    if is_drive:
+        path = Path(timeseries_path) if timeseries_path is not None else None
+        check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
+        flags, stream_to = check.summary_flags, path if check.stream else None
+    else:
+        flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags
+                 for name, p in zip(params.axle_names, params.axles)}
     try:
-        if solver == "reference":
-            from . import reference
-            result = reference.simulate(params, progress, stream_to=path if check.stream else None)
-        else:
-            from . import exudyn_solver  # imported late: Exudyn is only needed for its solvers
-            result = exudyn_solver.simulate(params, solver, progress=progress)
+        result = (_simulate_drive(params, solver, progress, stream_to) if is_drive else
+                  simulate_vehicle(params, solver, progress))
     except SimulationDiverged as exc:
-        exc.result.extra.update(check.summary_flags)
+        exc.result.extra.update(flags)
         raise
-    result.extra.update(check.summary_flags)
+    result.extra.update(flags)
     return result
+
+
+def _simulate_drive(params, solver, progress, stream_to):
+    if solver == "reference":
+        from . import reference
+        return reference.simulate(params, progress, stream_to=stream_to)
+    from . import exudyn_solver  # imported late: Exudyn is only needed for its solvers
+    return exudyn_solver.simulate(params, solver, progress=progress)

@@ -37,29 +37,51 @@ INDEX = {name: i for i, name in enumerate(COLUMNS)}
 #: ``axleK.N_r`` (the wheel loads [N]).
 VEHICLE_COLUMNS = ("t", "V", "x_vehicle")
 AXLE_COLUMNS = tuple(c for c in COLUMNS if c not in VEHICLE_COLUMNS)
+WHEEL_LOADS = ("N_l", "N_r")
 
 
 def vehicle_columns(axle_names):
     """The column names of a vehicle run with the axles ``axle_names`` (front first)."""
     cols = list(VEHICLE_COLUMNS)
     for a in axle_names:
-        cols += [f"{a}.{c}" for c in AXLE_COLUMNS] + [f"{a}.N_l", f"{a}.N_r"]
-    return cols
+        cols += [f"{a}.{c}" for c in AXLE_COLUMNS + WHEEL_LOADS]
+    return tuple(cols)
+
+
+def _drive_names(columns):
+    """The drives of a vehicle's ``columns`` (front first), or () for one drive's."""
+    names = []
+    for c in columns:
+        name = c.partition(".")[0] if "." in c else None
+        if name and name not in names:
+            names.append(name)
+    return tuple(names)
 
 
 @dataclass
 class TimeSeries:
-    """Columns :data:`COLUMNS` over time; ``ts["twist"]`` gives a column as a numpy view."""
+    """Columns over time, SI units; ``ts["twist"]`` gives a column as a numpy view.
+
+    One drive's series has the columns :data:`COLUMNS`. A vehicle's has :func:`vehicle_columns`: the
+    vehicle's ``t, V, x_vehicle``, then each drive's columns with its name in front (``axle1.twist``) and
+    its wheel loads (``axle1.N_l``); :meth:`drive` gives one drive's series in :data:`COLUMNS`."""
 
     data: np.ndarray
+    columns: tuple = COLUMNS
 
     def __post_init__(self):
         self.data = np.asarray(self.data, dtype=float)
-        if self.data.ndim != 2 or self.data.shape[1] != len(COLUMNS):
-            raise ValueError(f"time series needs shape (n, {len(COLUMNS)}), got {self.data.shape}")
+        self.columns = tuple(self.columns)
+        if self.data.ndim != 2 or self.data.shape[1] != len(self.columns):
+            raise ValueError(f"time series needs shape (n, {len(self.columns)}), got {self.data.shape}")
+        self.drive_names = () if self.columns == COLUMNS else _drive_names(self.columns)
+        if self.columns != COLUMNS and self.columns != vehicle_columns(self.drive_names):
+            raise ValueError(f"not a wheelset-drive time series (columns {list(self.columns[:4])}...): the columns "
+                             f"are models.timeseries.COLUMNS or vehicle_columns(axle names)")
+        self._index = INDEX if not self.drive_names else {c: j for j, c in enumerate(self.columns)}
 
     def __getitem__(self, name):
-        return self.data[:, INDEX[name]]
+        return self.data[:, self._index[name]]
 
     def __len__(self):
         return self.data.shape[0]
@@ -68,27 +90,48 @@ class TimeSeries:
     def t(self):
         return self.data[:, 0]
 
+    def rows(self, stop):
+        """The first ``stop`` rows, as a time series of the same columns."""
+        return TimeSeries(self.data[:stop], self.columns)
+
+    def drive(self, name):
+        """Drive ``name``'s series of a vehicle run, in :data:`COLUMNS` (t, V and x_vehicle the vehicle's)."""
+        if name not in self.drive_names:
+            raise KeyError(f"drive {name!r}: not in this time series; its drives: {', '.join(self.drive_names)}")
+        return TimeSeries(np.column_stack([self[c if c in VEHICLE_COLUMNS else f"{name}.{c}"] for c in COLUMNS]))
+
     def without(self, *names):
         """The data array without the columns ``names`` (e.g. ``"T_ref"``, NaN on the line supply)."""
-        keep = [j for j, c in enumerate(COLUMNS) if c not in names]
+        keep = [j for j, c in enumerate(self.columns) if c not in names]
         return self.data[:, keep]
 
     def states(self):
-        """The 16 states as an (n, 16) array in :data:`STATES` order."""
+        """The 16 states as an (n, 16) array in :data:`STATES` order (one drive's series)."""
         return self.data[:, [INDEX[s] for s in STATES]]
 
     def write_csv(self, path):
         path = Path(path)
-        header = ",".join(COLUMNS)
+        header = ",".join(self.columns)
         np.savetxt(path, self.data, delimiter=",", header=header, comments="", fmt="%.17g")
 
     @classmethod
     def read_csv(cls, path):
         with open(path, encoding="utf-8") as fh:
-            header = fh.readline().strip().split(",")
-        if tuple(header) != COLUMNS:
-            raise ValueError(f"{path}: not a wheelset-drive time series (columns {header[:4]}...)")
-        return cls(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2))
+            header = tuple(fh.readline().strip().split(","))
+        if header != COLUMNS and header != vehicle_columns(_drive_names(header)):
+            raise ValueError(f"{path}: not a wheelset-drive time series (columns {list(header[:4])}...)")
+        return cls(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2), header)
+
+    @classmethod
+    def of_vehicle(cls, drives):
+        """A vehicle's series from its drives' ``drives`` = [(name, the drive's TimeSeries, wheel loads (n, 2))],
+        front first, all on the vehicle's time and speed (t, V and x_vehicle from the first)."""
+        n = min(len(ts) for _, ts, _ in drives)
+        first = drives[0][1]
+        blocks = [np.column_stack([first[c][:n] for c in VEHICLE_COLUMNS])]
+        for _, ts, N in drives:
+            blocks.append(np.column_stack([ts[c][:n] for c in AXLE_COLUMNS] + [N[:n, 0], N[:n, 1]]))
+        return cls(np.hstack(blocks), vehicle_columns([name for name, _, _ in drives]))
 
 
 def derived_columns(params, t, states, creep_torques=None, voltages=None, T_ref=None) -> TimeSeries:

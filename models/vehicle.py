@@ -9,17 +9,18 @@ the running resistance holds back.
 """
 from __future__ import annotations
 
+import json
 import math
 import re
-import time
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .parameters import ConfigError, DriveParameters, Wheelset, from_dict, parse_override, read_input_file
-from .timeseries import AXLE_COLUMNS, INDEX, VEHICLE_COLUMNS
+from .parameters import SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, parse_override, read_input_file
+from .results import Progress, SimulationResult, run_steps
+from .timeseries import INDEX, TimeSeries
 
 #: Named arrangements: axles per bogie.
 ARRANGEMENTS = {"Bo'Bo'": (2, 2), "Co'Co'": (3, 3), "Bo'Bo'Bo'": (2, 2, 2), "Bo'": (2,), "Co'": (3,)}
@@ -82,6 +83,33 @@ class VehicleParameters:
     def V0(self) -> float:
         return self.axles[0].V
 
+    @property
+    def axle_names(self) -> tuple:
+        """The drives' names, front first: ``axle1`` … ``axleN``."""
+        return tuple(f"axle{i + 1}" for i in range(self.n_axles))
+
+    def to_toml(self) -> str:
+        """TOML text of the resolved vehicle, loadable again with :func:`load_vehicle_config`: ``[locomotive]``,
+        the front axle's drive sections as the base (``DriveParameters.to_toml``, without its ``[vehicle]``
+        share, which the loader derives) and an ``[[axle]]`` table of each other axle's differences from it."""
+        loco = {"arrangement": self.arrangement or list(self.bogies),
+                **{k: getattr(self, k) for k in LOCOMOTIVE_KEYS if k != "arrangement"}}
+        lines = ["# wheelset-drive resolved vehicle; units and sources: docs/vehicle.md, docs/parameters.md", "",
+                 "[locomotive]"] + [f"{k} = {json.dumps(v)}" for k, v in loco.items()] + [""]
+        base, base_lines = _toml_keys(self.axles[0].to_toml())
+        lines += base_lines + [""]
+        for i, p in enumerate(self.axles[1:], start=2):
+            changed = [f"{k} = {v}" for k, v in _toml_keys(p.to_toml())[0].items() if base.get(k) != v]
+            if changed:
+                lines += ["[[axle]]", f"index = {i}"] + changed + [""]
+        return "\n".join(lines)
+
+    @property
+    def simulation(self):
+        """The run's ``[simulation]`` settings (h, t_end, output_dt, solver): the front axle's, which every run
+        of the vehicle uses."""
+        return self.axles[0].simulation
+
     def _coefficients(self):
         """Per axle: (ΔQ per unit total force F, ΔQ per unit force F_b of its own bogie, its bogie's index),
         from the static moment balances (docs/vehicle.md):
@@ -112,6 +140,22 @@ class VehicleParameters:
         F = float(forces.sum())
         Fb = np.array([forces[which == b].sum() for b in range(len(self.bogies))])
         return body * F + bogie * Fb[which]
+
+
+def _toml_keys(text):
+    """({"section.key": value text}, the text's lines) of a drive's ``to_toml`` text, without its ``[vehicle]``
+    section (a vehicle's drive takes its share of the vehicle from ``[locomotive]``)."""
+    keys, lines, section = {}, [], None
+    for line in text.splitlines():
+        if line.startswith("["):
+            section = line.strip("[]")
+        if section in (None, "vehicle"):
+            continue
+        lines.append(line)
+        if " = " in line and not line.startswith("#"):
+            key, value = line.split(" = ", 1)
+            keys[f"{section}.{key}"] = value
+    return keys, lines
 
 
 def parse_arrangement(value):
@@ -269,7 +313,7 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
             loads[i] = (lambda mbs, t, i=i, N0=N0: (N0[0] + 0.5 * transfer(mbs, t)[i],
                                                     N0[1] + 0.5 * transfer(mbs, t)[i]))
     for i, p in enumerate(vehicle.axles):
-        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=node, sensors=sensors, name=f"axle{i + 1}",
+        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=node, sensors=sensors, name=vehicle.axle_names[i],
                                       normal_force=loads[i], creep_function=creep_function))
     return items
 
@@ -301,110 +345,54 @@ def linearized_vehicle(mbs, items: VehicleItems, include_creep=False):
 
 
 def vehicle_timeseries(mbs, items: VehicleItems, data=None):
-    """(column names, array): ``t``, ``V``, ``x_vehicle``, then ``axleK.<column>`` for each drive column
-    of ``models.timeseries.COLUMNS`` except t, V, x_vehicle; and the electric energies ∫p_el dt [J]."""
+    """The vehicle's time series (``models.timeseries.vehicle_columns``: ``t``, ``V``, ``x_vehicle``, then
+    ``axleK.<column>`` for each drive column but those three, and each drive's wheel loads) from the drives'
+    sensors, and each drive's electric energy ∫p_el dt [J], front first. ``data``: the drives' sensor data
+    (``sensor_data``), by default what the sensors hold."""
     from .exudyn_drive import timeseries_from_sensors
-    cols, blocks, energies = list(VEHICLE_COLUMNS), [], []
+    drives, energies = [], []
     for k, d in enumerate(items.drives):
         ts, E = timeseries_from_sensors(mbs, d, data=None if data is None else data[k])
-        if not blocks:
-            blocks.append(np.column_stack([ts.t, ts["V"], ts["x_vehicle"]]))
         N = d.wheel_loads(ts.t)
-        axle = ts.data.copy()
         if "creep" not in d.nodes:  # the law's torque at the held wheel loads (derived_columns: static loads)
             N0 = d.wheel_loads(-1.0)[0]
-            axle[:, INDEX["T_creep_l"]] *= N[:, 0] / N0[0]
-            axle[:, INDEX["T_creep_r"]] *= N[:, 1] / N0[1]
-        blocks.append(np.column_stack([axle[:, INDEX[c]] for c in AXLE_COLUMNS] + [N[:, 0], N[:, 1]]))
-        cols += [f"{d.name}.{c}" for c in AXLE_COLUMNS] + [f"{d.name}.N_l", f"{d.name}.N_r"]
+            ts.data[:, INDEX["T_creep_l"]] *= N[:, 0] / N0[0]
+            ts.data[:, INDEX["T_creep_r"]] *= N[:, 1] / N0[1]
+        drives.append((d.name, ts, N))
         energies.append(E)
-    n = min(len(b) for b in blocks)
-    return cols, np.hstack([b[:n] for b in blocks]), energies
+    return TimeSeries.of_vehicle(drives), energies
 
 
-def write_vehicle_csv(path, cols, data):
-    np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
-
-
-SOLVERS = ("exudyn-rk4", "exudyn-implicit", "reference")
-
-
-def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4"):
-    """Run the vehicle; returns (column names, array, electric energies per axle [J], wall time [s])."""
-    sim = vehicle.axles[0].simulation
+def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=False) -> SimulationResult:
+    """Run the vehicle with ``solver`` (one of ``models.parameters.SOLVERS``): a ``SimulationResult`` whose
+    time series has the vehicle's columns. Raises ``SimulationDiverged`` with the rows before the first
+    non-finite or unphysical state of any drive. ``models.simulate.simulate`` calls it, with the checks
+    before the run."""
+    if not isinstance(vehicle, VehicleParameters):
+        raise ConfigError(f"simulate_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters "
+                          f"(load_vehicle_config)")
+    if solver not in SOLVERS:
+        raise ConfigError(f"solver {solver!r}: unknown; allowed: {', '.join(SOLVERS)}")
     if solver == "reference":
         from .vehicle_reference import simulate as ref
-        return ref(vehicle)
-    if solver not in SOLVERS:
-        raise ConfigError(f"solver {solver!r}: unknown for a vehicle; allowed: {', '.join(SOLVERS)}")
+        return ref(vehicle, progress=progress)
     import exudyn as exu
-    from .exudyn_solver import SOLVER_FORMS, solve_piece, solver_settings
-    from .results import run_steps
-    gear, solver_type = SOLVER_FORMS[solver]
+    from .exudyn_solver import SOLVER_FORMS, solve_in_pieces
+    n_steps, stride = run_steps(vehicle)
+    h = vehicle.simulation.h
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    items = add_vehicle(mbs, vehicle, gear=gear)
+    items = add_vehicle(mbs, vehicle, gear=SOLVER_FORMS[solver][0])
     mbs.Assemble()
-    n_steps, stride = run_steps(vehicle.axles[0])
-    ss = solver_settings(items.drives, solver, stride * sim.h)
-    from .exudyn_drive.sensors import _states, sensor_data
-    from .exudyn_solver import CHUNK_SECONDS, _first_bad_row
-    chunk = max(stride, (int(round(CHUNK_SECONDS / sim.h)) // stride) * stride)
-    pieces = []
-    failure = None
-    done = 0
-    t0 = time.perf_counter()
-    while done < n_steps and failure is None:  # in pieces: the explicit solver does not stop on NaN
-        n = min(chunk, n_steps - done)
-        failure = solve_piece(mbs, ss, solver_type, done, n, sim.h)
-        data = [sensor_data(mbs, d) for d in items.drives]
-        if pieces:  # each piece starts with the previous one's last row
-            data = [{k: v[1:] for k, v in d.items()} for d in data]
-        pieces.append(data)
-        done += n
-        if failure is None:
-            for k, (d, p) in enumerate(zip(data, vehicle.axles)):
-                _, t_piece, states = _states(d, p)
-                bad = _first_bad_row(states, p.track.relaxation_length > 0)
-                if bad is not None:
-                    failure = (f"axle{k + 1}: {bad[1]} = {bad[2]!r} left the physical range at "
-                               f"t = {t_piece[bad[0]]:.6g} s")
-                    break
-    wall = time.perf_counter() - t0
-    merged = [{key: np.concatenate([pc[k][key] for pc in pieces if len(pc[k][key])], axis=0) for key in pieces[0][k]}
-              for k in range(len(items.drives))]
-    cols, data, energies = vehicle_timeseries(mbs, items, merged)
-    if failure is not None:
-        keep = [j for j, c in enumerate(cols) if not c.endswith("T_ref")]
-        finite = np.all(np.isfinite(data[:, keep]), axis=1)
-        last = int(np.argmin(finite)) if not finite.all() else len(data)
-        data = data[:last]
-        hint = (" (with exudyn-implicit use track.creep_regularization > 0 or a Polach law: Newton cannot pass the "
-                "dry law's jump at zero creep)" if solver == "exudyn-implicit" else "")
-        raise VehicleDiverged(f"{solver} vehicle run diverged: {failure}{hint}; {len(data)} rows up to t = "
-                              f"{data[-1, 0] if len(data) else 0.0:.6g} s are kept", (cols, data, energies, wall))
-    return cols, data, energies, wall
-
-
-class VehicleDiverged(RuntimeError):
-    """A vehicle run that left the physical range or whose solver failed; ``result`` holds the rows kept:
-    (column names, array, energies, wall time)."""
-
-    def __init__(self, message, result):
-        super().__init__(message)
-        self.result = result
-
-
-def vehicle_summary(vehicle, cols, data, energies, solver, wall):
-    idx = {c: j for j, c in enumerate(cols)}
-    tail = slice(int(0.8 * len(data)), None)
-    out = {"solver": solver, "arrangement": vehicle.arrangement, "axles": vehicle.n_axles,
-           "mass_kg": vehicle.mass, "t_end_s": float(data[-1, 0]), "wall_time_s": wall,
-           "V_start_m_s": float(data[0, idx["V"]]), "V_end_m_s": float(data[-1, idx["V"]]),
-           "E_el_kWs": [e / 1e3 for e in energies]}
-    for k in range(vehicle.n_axles):
-        tw = data[tail, idx[f"axle{k + 1}.twist"]]
-        out[f"axle{k + 1}"] = {"twist_amplitude_rad": 0.5 * float(tw.max() - tw.min()),
-                               "slip_l_mean": float(np.mean(data[tail, idx[f"axle{k + 1}.slip_l"]]))}
-    return out
-
+    bar = Progress(solver, n_steps, enabled=progress)
+    run = solve_in_pieces(mbs, items.drives, solver, n_steps, stride, h, progress=bar, named=True)
+    bar.close()
+    ts, energies = vehicle_timeseries(mbs, items, run.data)
+    result = SimulationResult(vehicle, ts, solver, n_steps, run.wall_time, sum(energies),
+                              E_el_drives=tuple(energies))
+    if run.failure is None:
+        return result
+    hint = (" (with exudyn-implicit use track.creep_regularization > 0 or a Polach law: Newton cannot pass the "
+            "dry law's jump at zero creep)" if solver == "exudyn-implicit" else "")
+    result.keep_physical_rows(lambda k, row: float(run.data[k]["motor"][row, 5]))
+    raise result.diverged(f"{solver} vehicle run diverged: {run.failure}{hint}")

@@ -22,8 +22,8 @@ from .contact import contact_tables
 from .drivetrain import matrices
 from .initial import initial_state
 from .kernels import DRIVE_BLOCK, rk4_run_vehicle
-from .results import run_steps
-from .timeseries import AXLE_COLUMNS, INDEX, VEHICLE_COLUMNS, derived_columns
+from .results import SimulationResult, run_steps
+from .timeseries import INDEX, TimeSeries, derived_columns
 
 
 def block_matrices(vehicle, include_creep=False, state=None):
@@ -128,9 +128,10 @@ def initial(vehicle):
     return y
 
 
-def simulate(vehicle):
-    """Run the vehicle with the reference RK4: (column names, array, energies [J], wall time [s]), the same
-    columns as ``models.vehicle.vehicle_timeseries``."""
+def simulate(vehicle, progress=False):
+    """Run the vehicle with the reference RK4: a ``SimulationResult`` with the same columns as
+    ``models.vehicle.vehicle_timeseries``; ``SimulationDiverged`` with the rows before a state left the
+    physical range. (``progress`` is accepted for the one signature; the kernel runs in one call.)"""
     base = vehicle.axles[0]
     sim = base.simulation
     n = vehicle.n_axles
@@ -149,12 +150,23 @@ def simulate(vehicle):
     status, done, rows = rk4_run_vehicle(y, 0.0, sim.h, 0, n_steps, stride, out, 1, *args, N_scale, *ctrl)
     wall = time.perf_counter() - t0
     out = out[:rows + 1]
+    energies = tuple(float(out[-1, DRIVE_BLOCK * k + 14]) for k in range(n))  # ∫p_el dt of each drive [J]
+    result = SimulationResult(vehicle, _series(vehicle, out), "reference", done, wall, sum(energies),
+                              E_el_drives=energies)
     if status:
-        raise RuntimeError(f"reference vehicle run: state {status - 1} not finite after {done} steps")
-    t = np.arange(len(out)) * stride * sim.h
-    cols = list(VEHICLE_COLUMNS)
-    blocks = [np.column_stack([t, out[:, m - 1], out[:, m - 2]])]
-    energies = []
+        result.keep_physical_rows(lambda k, row: float(out[row, DRIVE_BLOCK * k + 14]))
+        raise result.diverged(f"reference vehicle run diverged: state {status - 1} not finite after {done} steps")
+    return result
+
+
+def _series(vehicle, out):
+    """The vehicle's time series from the kernel's rows ``out``: each drive's states (with the held wheel-load
+    scales and, under FOC, the held commands) through ``derived_columns``."""
+    n = vehicle.n_axles
+    m = DRIVE_BLOCK * n + 2
+    stride = run_steps(vehicle)[1]
+    t = np.arange(len(out)) * stride * vehicle.simulation.h
+    drives = []
     for k, p in enumerate(vehicle.axles):
         o = DRIVE_BLOCK * k
         states = np.column_stack([out[:, o:o + 14], out[:, m - 2], out[:, m - 1]])
@@ -163,14 +175,10 @@ def simulate(vehicle):
             ts = derived_columns(p, t, states, voltages=(held[:, 0], held[:, 1]), T_ref=held[:, 2])
         else:
             ts = derived_columns(p, t, states)
-        data = ts.data.copy()
         scale = out[:, m + 2 * k:m + 2 * k + 2]
         if p.track.relaxation_length == 0:  # the law's torque at the held wheel loads
-            data[:, INDEX["T_creep_l"]] *= scale[:, 0]
-            data[:, INDEX["T_creep_r"]] *= scale[:, 1]
+            ts.data[:, INDEX["T_creep_l"]] *= scale[:, 0]
+            ts.data[:, INDEX["T_creep_r"]] *= scale[:, 1]
         ct = contact_tables(p)
-        blocks.append(np.column_stack([data[:, INDEX[c]] for c in AXLE_COLUMNS]
-                                      + [ct.N_l * scale[:, 0], ct.N_r * scale[:, 1]]))
-        cols += [f"axle{k + 1}.{c}" for c in AXLE_COLUMNS] + [f"axle{k + 1}.N_l", f"axle{k + 1}.N_r"]
-        energies.append(float(out[-1, o + 14]))
-    return cols, np.hstack(blocks), energies, wall
+        drives.append((vehicle.axle_names[k], ts, np.column_stack([ct.N_l * scale[:, 0], ct.N_r * scale[:, 1]])))
+    return TimeSeries.of_vehicle(drives)

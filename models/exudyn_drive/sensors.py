@@ -53,7 +53,7 @@ def sensor_data(mbs, items) -> dict:
     return out
 
 
-def _states(data, params):
+def sensor_states(data, params):
     """(rows, t, the 16 states in ``models.timeseries.STATES`` order) from :func:`sensor_data`."""
     n = min(len(d) for d in data.values())
     t = data["phi_motor"][:n, 0]
@@ -83,7 +83,7 @@ def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSer
     if not data:
         raise ValueError("the drive has no sensors (add_drive(..., sensors=False)): there is no time series "
                          "to build; add the drive with sensors=True")
-    n, t, states = _states(data, params)
+    n, t, states = sensor_states(data, params)
     extra = {}
     if items.controller is not None:
         held = items.controller.held(t)
