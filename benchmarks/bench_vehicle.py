@@ -4,8 +4,8 @@
 
 Each vehicle is ``models.vehicle.add_vehicle`` with the base drive on every axle (Polach's dry law, creep
 relaxation, rolling start at 6 m/s): one axle, one two-axle bogie, Bo'Bo' and Co'Co'. Prints the median wall
-time per simulated second (integration only, rounds interleaved so that machine noise hits every case
-alike), the cost per drive and its ratio to n × the one-drive cost (target: at most 1.15).
+time per simulated second (integration only: ``SimulationResult.wall_time``; rounds interleaved so that
+machine noise hits every case alike), the cost per drive and its ratio to n × the one-drive cost (target: at most 1.15).
 """
 import argparse
 import os
@@ -36,7 +36,7 @@ def main():
     times = {n: [] for n in cases}
     for _ in range(args.repeat):
         for n, v in cases.items():
-            times[n].append(simulate_vehicle(v, "exudyn-rk4")[3] / args.t_end)
+            times[n].append(simulate_vehicle(v, "exudyn-rk4").wall_time / args.t_end)
     print(f"cores: {os.cpu_count()}; exudyn-rk4, {args.t_end:g} s simulated at h = 1e-4, median of {args.repeat} "
           f"interleaved rounds{', with load transfer' if args.load_transfer else ''}")
     print(f"{'drives':>6s} {'s per sim. s':>13s} {'per drive':>10s} {'/ (n x one drive)':>18s}")

@@ -93,14 +93,21 @@ def memory_available() -> int:
 # ----------------------------------------------------------------------------------------------
 @dataclass
 class MechanicalMode:
+    """An undamped elastic mode of Eq. (1) (motor and creep left out)."""
+
     name: str
     frequency_Hz: float
-    twist_share: float  # (φ3 − φ4)² over Σ φ_i² of the mass-normalized shape
+    twist_share: float   # (φ3 − φ4)² over Σ φ_i² of the mode shape in angles
+    pinion_share: float  # |φ2| over the largest |φ_i| of that shape: how much the gear, and so the motor, moves
 
 
 def mechanical_modes(params):
     """The undamped elastic modes of Eq. (1) (``reference.matrices``), fastest last; the axle mode is the
-    one with the largest wheel-to-wheel twist."""
+    one with the largest wheel-to-wheel twist.
+
+    The rigid-body rotation has the eigenvalue 0, which eigh returns as a rounding error of about
+    1e-16·ω²_max; an eigenvalue up to 1e-9·ω²_max (a mode below 3e-5 of the fastest frequency) counts as it.
+    Every mode above that is physical and is kept: ``check_run`` must see even a very soft one."""
     from .reference import matrices
     I, K, _ = matrices(params)
     s = 1.0 / np.sqrt(np.diag(I))
@@ -111,7 +118,8 @@ def mechanical_modes(params):
             continue  # the rigid-body mode
         v = vec[:, j] * s  # back to angles
         share = float((v[2] - v[3]) ** 2 / np.sum(v ** 2))
-        modes.append(MechanicalMode("", float(math.sqrt(w2[j]) / (2 * math.pi)), share))
+        pinion = float(abs(v[1]) / np.max(np.abs(v)))
+        modes.append(MechanicalMode("", float(math.sqrt(w2[j]) / (2 * math.pi)), share, pinion))
     if modes:
         axle = max(modes, key=lambda m: m.twist_share)
         for m in modes:

@@ -15,7 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from models.vehicle import load_vehicle_config, simulate_vehicle, write_vehicle_csv  # noqa: E402
+from models import simulate  # noqa: E402
+from models.vehicle import load_vehicle_config  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 
@@ -29,20 +30,19 @@ def main(argv=None):
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
     vehicle = load_vehicle_config(HERE / "locomotive_bobo.toml", [f"simulation.t_end={args.t_end}"])
-    cols, data, energies, wall = simulate_vehicle(vehicle, args.solver)
-    idx = {c: j for j, c in enumerate(cols)}
+    result = simulate(vehicle, args.solver, progress=False)
+    ts = result.timeseries
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    write_vehicle_csv(out / "timeseries.csv", cols, data)
-    t = data[:, 0]
+    ts.write_csv(out / "timeseries.csv")
+    t = ts.t
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True, constrained_layout=True)
-    ax[0].plot(t, data[:, idx["V"]], color="k")
+    ax[0].plot(t, ts["V"], color="k")
     ax[0].set_ylabel("V [m/s]")
-    for k in range(vehicle.n_axles):
-        a = f"axle{k + 1}"
-        label = a + (" (wet)" if "wet" in str(vehicle.axles[k].track.adhesion) else "")
-        ax[1].plot(t, data[:, idx[a + ".slip_l"]], label=label)
-        ax[2].plot(t, 1e-3 * data[:, idx[a + ".N_l"]], label=label)
+    for a, p in zip(ts.drive_names, vehicle.axles):
+        label = a + (" (wet)" if "wet" in str(p.track.adhesion) else "")
+        ax[1].plot(t, ts[a + ".slip_l"], label=label)
+        ax[2].plot(t, 1e-3 * ts[a + ".N_l"], label=label)
     ax[1].set_ylabel("creep s [–]")
     ax[1].legend(loc="upper right")
     ax[2].set_ylabel("wheel load N_l [kN]")
@@ -50,13 +50,12 @@ def main(argv=None):
     fig.suptitle(f"{vehicle.arrangement}: {vehicle.mass / 1e3:g} t, {args.solver}")
     fig.savefig(out / "locomotive.png", dpi=120)
     mid = len(t) // 2
-    print(f"{args.solver}: V {data[0, idx['V']]:.3f} -> {data[-1, idx['V']]:.3f} m/s in {wall:.2f} s wall")
-    for k in range(vehicle.n_axles):
-        a = f"axle{k + 1}"
-        print(f"  {a}: creep at t = {t[mid]:.2f} s {data[mid, idx[a + '.slip_l']]:.4f}, wheel load "
-              f"{data[mid, idx[a + '.N_l']] / 1e3:.1f} kN, E_el {energies[k] / 1e3:.1f} kWs")
+    print(f"{args.solver}: V {ts['V'][0]:.3f} -> {ts['V'][-1]:.3f} m/s in {result.wall_time:.2f} s wall")
+    for a, E in zip(ts.drive_names, result.E_el_drives):
+        print(f"  {a}: creep at t = {t[mid]:.2f} s {ts[a + '.slip_l'][mid]:.4f}, wheel load "
+              f"{ts[a + '.N_l'][mid] / 1e3:.1f} kN, E_el {E / 1e3:.1f} kWs")
     print(f"written: {out}/timeseries.csv, {out}/locomotive.png")
-    return vehicle, cols, data
+    return vehicle, result
 
 
 if __name__ == "__main__":

@@ -216,11 +216,11 @@ def test_a_normal_force_function_is_applied_each_step():
                                                    ("false", "polach-dry", "polach-wet", 0.0)])
 def test_bobo_exudyn_equals_the_hand_built_multi_drive_reference(transfer, law, wet, L):
     v = bobo(transfer, law, wet, L)
-    cols_r, ref, E_r, _ = simulate_vehicle(v, "reference")
-    cols_e, exu_, E_e, _ = simulate_vehicle(v, "exudyn-rk4")
-    assert cols_r == cols_e
-    assert _max_rel(exu_, ref, cols_r) < 1e-6
-    assert np.allclose(E_e, E_r, rtol=1e-6)
+    r, e = simulate_vehicle(v, "reference"), simulate_vehicle(v, "exudyn-rk4")
+    cols_r, ref, E_r = r.timeseries.columns, r.timeseries.data, r.E_el_drives
+    assert cols_r == e.timeseries.columns
+    assert _max_rel(e.timeseries.data, ref, cols_r) < 1e-6
+    assert np.allclose(e.E_el_drives, E_r, rtol=1e-6) and np.isclose(e.E_el, sum(E_r), rtol=1e-6)
     idx = {c: j for j, c in enumerate(cols_r)}
     # the wet axle differs from the others, and the load transfer moved load from the front
     assert abs(ref[-1, idx["axle3.slip_l"]] - ref[-1, idx["axle1.slip_l"]]) > 1e-4
@@ -233,10 +233,9 @@ def test_bobo_exudyn_equals_the_hand_built_multi_drive_reference(transfer, law, 
 def test_the_vehicle_momentum_balance_holds():
     """m·ΔV = ∫ (Σ creep forces − F_res) dt, from the time series' own columns."""
     v = bobo("true", "polach-dry", "polach-wet", 0.005, t_end=0.3)
-    cols, data, _, _ = simulate_vehicle(v, "exudyn-rk4")
-    idx = {c: j for j, c in enumerate(cols)}
-    t, V = data[:, 0], data[:, idx["V"]]
-    F = sum(data[:, idx[f"axle{k + 1}.T_creep_{s}"]] / p.wheel_radius(s) for k, p in enumerate(v.axles) for s in "lr")
+    ts = simulate_vehicle(v, "exudyn-rk4").timeseries
+    t, V = ts.t, ts["V"]
+    F = sum(ts[f"axle{k + 1}.T_creep_{s}"] / p.wheel_radius(s) for k, p in enumerate(v.axles) for s in "lr")
     from models.contact import running_resistance
     F = F - np.array([running_resistance(x, v.resistance_a, v.resistance_b, v.resistance_c, 0.1) for x in V])
     impulse = float(np.sum(0.5 * (F[1:] + F[:-1]) * np.diff(t)))
@@ -315,6 +314,46 @@ def test_cli_simulates_the_locomotive_with_both_exudyn_solvers(tmp_path):
     assert np.max(np.abs(a[:, 1] - b[:, 1])) < 1e-2 * np.max(np.abs(a[:, 1])) and a[-1, 1] > 0
 
 
+def test_a_vehicle_run_writes_the_drives_files_its_config_reloads_and_its_summary_has_each_axle(tmp_path):
+    """One simulate path: the vehicle's timeseries.csv reads back as a TimeSeries (each axle's series in
+    the drive's columns), config.toml is the resolved vehicle (--set included) and reloads to the same
+    VehicleParameters, and summary.json has the drive's figures per axle."""
+    import json
+
+    from models import TimeSeries
+    from models.cli import main
+    from models.vehicle import load_vehicle_config
+    config = ROOT / "runs" / "locomotive_bobo.toml"
+    extra = ["--set", "simulation.t_end=0.05", "--set", "drivetrain.k2=3.5e7"]
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--solver", "reference", "--out", str(out), "--quiet", *extra]) == 0
+    ts = TimeSeries.read_csv(out / "timeseries.csv")
+    assert ts.drive_names == ("axle1", "axle2", "axle3", "axle4") and len(ts) == 101
+    axle3 = ts.drive("axle3")
+    assert np.array_equal(axle3["twist"], ts["axle3.twist"]) and np.array_equal(axle3["V"], ts["V"])
+    expected = load_vehicle_config(config, ["simulation.t_end=0.05", "drivetrain.k2=3.5e7",
+                                            'simulation.solver="reference"'])
+    assert load_vehicle_config(out / "config.toml") == expected
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["solver"] == "reference" and summary["axles"] == 4 and summary["steps"] == 500
+    assert summary["E_el_kWs"] == pytest.approx(sum(summary[f"axle{k}"]["E_el_kWs"] for k in range(1, 5)))
+    assert summary["axle3"]["slip_l_mean"] > summary["axle1"]["slip_l_mean"]  # the wet axle creeps more
+
+
+def test_a_diverged_vehicle_run_from_the_command_line_keeps_its_files(tmp_path):
+    from models import TimeSeries
+    from models.cli import main
+    import json
+    config = tmp_path / "bobo.toml"
+    config.write_text(BOBO.format(transfer="false", law="dry", wet="wet", L=0.0, t_end=0.3))
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--solver", "exudyn-implicit", "--out", str(out), "--quiet"]) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "diverged" and "vehicle run diverged" in summary["message"]
+    ts = TimeSeries.read_csv(out / "timeseries.csv")
+    assert 0 < len(ts) and ts.t[-1] == pytest.approx(summary["t_end_s"])
+
+
 def test_timeseries_without_sensors_is_a_clear_error():
     SC, mbs = system()
     d = add_drive(mbs, loads_config(""), sensors=False)
@@ -365,9 +404,9 @@ def test_bobo_under_foc_from_standstill_exudyn_equals_the_reference():
     from models.vehicle import load_vehicle_config
     v = load_vehicle_config(ROOT / "runs" / "locomotive_bobo.toml", ["simulation.t_end=0.6"])
     assert all(p.foc for p in v.axles) and v.V0 == 0.0
-    cols, ref, E_r, _ = simulate_vehicle(v, "reference")
-    _, exu_, E_e, _ = simulate_vehicle(v, "exudyn-rk4")
-    assert _max_rel(exu_, ref, cols) < 1e-6
+    r = simulate_vehicle(v, "reference").timeseries
+    cols, ref = r.columns, r.data
+    assert _max_rel(simulate_vehicle(v, "exudyn-rk4").timeseries.data, ref, cols) < 1e-6
     idx = {c: j for j, c in enumerate(cols)}
     assert ref[-1, idx["V"]] > 0.1
     assert ref[-1, idx["axle3.slip_l"]] > 5 * ref[-1, idx["axle1.slip_l"]] > 0  # the wet axle creeps more
@@ -400,10 +439,11 @@ def test_a_vehicle_starting_off_the_drives_initial_speed_is_warned_about():
 def test_a_vehicle_run_that_newton_cannot_pass_stops_with_the_rows_before(tmp_path):
     """exudyn-implicit on the dry law from a direct-on-line start: Newton fails at the jump at zero creep;
     the run stops with a clear message and keeps the rows computed."""
-    from models.cli import main
-    from models.vehicle import VehicleDiverged
+    from models import SimulationDiverged
     v = bobo("false", "dry", "wet", 0.0, t_end=0.3)
-    with pytest.raises(VehicleDiverged, match="exudyn-implicit vehicle run diverged.*creep_regularization") as info:
+    with pytest.raises(SimulationDiverged, match="exudyn-implicit vehicle run diverged.*creep_regularization") as info:
         simulate_vehicle(v, "exudyn-implicit")
-    cols, data = info.value.result[:2]
+    result = info.value.result
+    data = result.timeseries.data
+    assert result.status == "diverged" and result.timeseries.drive_names == v.axle_names
     assert 0 < len(data) and np.all(np.isfinite(data[:, 1]))

@@ -132,23 +132,6 @@ def _monotonic(values, sign):
     return bool(np.all(sign * d > 0))
 
 
-def mechanical_modes(params):
-    """Undamped drivetrain eigenfrequencies [Hz] (hand-built I, K; motor and creep left out), with the
-    gear's share of each mode shape, to tell which modes the motor can feel."""
-    from ..reference import matrices
-    I, K, _ = matrices(params)
-    Ih = np.diag(1 / np.sqrt(np.diag(I)))
-    lam, vec = np.linalg.eigh(Ih @ K @ Ih)
-    shapes = Ih @ vec
-    out = []
-    for j in np.argsort(lam):
-        if lam[j] <= 1e-6 * lam.max():
-            continue
-        shape = shapes[:, j] / np.abs(shapes[:, j]).max()
-        out.append((float(np.sqrt(lam[j]) / (2 * np.pi)), float(abs(shape[1]))))
-    return out
-
-
 def claims(rows, params=None):
     """Each of the paper's qualitative claims: (claim, reproduced: bool, evidence)."""
     by = {r["name"]: r for r in rows}
@@ -193,8 +176,10 @@ def claims(rows, params=None):
                     f"±{base['current_magnitude_oscillation_A']:.3g} A at {fc:.1f} Hz; the twist's dominant "
                     f"frequency is {ft:.1f} Hz")
         if params is not None:
+            from ..checks import mechanical_modes
             modes = mechanical_modes(params.replace(drivetrain=dict(k2=BASE_K, k3=BASE_K, c2=BASE_C, c3=BASE_C)))
-            evidence += ("; undamped drivetrain modes " + ", ".join(f"{f:.1f} Hz (pinion share {g:.2f})" for f, g in modes))
+            evidence += ("; undamped drivetrain modes " + ", ".join(f"{m.frequency_Hz:.1f} Hz (pinion share "
+                                                                    f"{m.pinion_share:.2f})" for m in modes))
             if params.symmetric_wheels:
                 evidence += (". With equal wheels the antisymmetric axle mode leaves pinion, gear and rotor at rest, "
                              "so the motor feels it only through the creep's nonlinearity; the current shows the "
