@@ -287,6 +287,51 @@ def check_size(params, solver=None, allow_large=False, stream_dir=None):
     return n_steps, rows, nbytes, seconds, stream
 
 
+def _twist_flags(params, solver, lam, where, axle_Hz, found) -> dict:
+    """The summary's flags on the twist amplitude and frequency: RK4 turning the axle mode's growth rate
+    around, the axle mode above the output's Nyquist frequency or sampled too coarsely; each with a warning
+    text appended to ``found``."""
+    sim = params.simulation
+    h = sim.h
+    nyquist = 0.5 / sim.output_dt
+    flags = {}
+    if lam.size and solver in EXPLICIT_SOLVERS and math.isfinite(axle_Hz):
+        # the coupled axle mode: the eigenvalue nearest the undamped axle frequency
+        lam_axle = lam[int(np.argmin(np.abs(np.abs(lam.imag) - 2 * math.pi * axle_Hz)))]
+        numeric = math.log(max(float(rk4_amplification(lam_axle * h)), 1e-300)) / h
+        if lam_axle.real > 0 > numeric or (lam_axle.real < 0 and numeric < 2 * lam_axle.real - 1.0):
+            flags["twist_amplitude_note"] = (
+                f"the integrator, not the physics: at h = {h!r} s RK4 turns the axle mode's growth rate "
+                f"{lam_axle.real:.4g} 1/s (eigenvalue at {where}) into {numeric:.4g} 1/s")
+            found.append(f"simulation.h = {h!r} s: RK4 changes the axle mode's growth rate from {lam_axle.real:.4g} "
+                         f"to {numeric:.4g} 1/s, so the twist amplitude is the integrator's; the summary flags it. "
+                         f"Use h <= {1.0 / (MIN_STEPS_PER_PERIOD * axle_Hz):.2g} s")
+    if math.isfinite(axle_Hz):
+        samples = 1.0 / (axle_Hz * sim.output_dt)
+        if axle_Hz >= nyquist:
+            flags["twist_frequency_Hz"] = None
+            flags["twist_frequency_note"] = (f"not reported: the axle mode ({axle_Hz:.4g} Hz) lies above the output's "
+                                             f"Nyquist frequency {nyquist:.4g} Hz (output_dt = {sim.output_dt!r} s), "
+                                             f"so the sampled twist is aliased")
+            found.append(f"simulation.output_dt = {sim.output_dt!r} s: the output's Nyquist frequency {nyquist:.4g} Hz "
+                         f"is below the axle mode at {axle_Hz:.4g} Hz; the sampled twist would show an aliased "
+                         f"frequency, so the summary does not report one. Use output_dt <= "
+                         f"{1.0 / (MIN_SAMPLES_PER_PERIOD * axle_Hz):.2g} s")
+        if samples < MIN_SAMPLES_PER_PERIOD and "twist_amplitude_note" not in flags:
+            flags["twist_amplitude_note"] = (f"the axle mode ({axle_Hz:.4g} Hz) is sampled at {samples:.3g} rows per "
+                                             f"period (output_dt = {sim.output_dt!r} s): the amplitude from the "
+                                             f"sampled peaks may be low by up to "
+                                             f"{min(100.0, 100 * (1 - math.cos(math.pi / max(samples, 1.0)))):.0f} %")
+            if axle_Hz < nyquist:
+                found.append(f"simulation.output_dt = {sim.output_dt!r} s gives only {samples:.3g} rows per period "
+                             f"of the axle mode ({axle_Hz:.4g} Hz): the summary's twist amplitude is flagged. Use "
+                             f"output_dt <= {1.0 / (MIN_SAMPLES_PER_PERIOD * axle_Hz):.2g} s")
+        flags["output_nyquist_Hz"] = nyquist if flags else None
+        if flags["output_nyquist_Hz"] is None:
+            del flags["output_nyquist_Hz"]
+    return flags
+
+
 def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True) -> RunCheck:
     """Check a run before it starts. Refuses (``ConfigError``) an h outside RK4's stability region for a
     stable mode, and a run beyond the size limits; warns (:class:`DriveWarning`) where a mechanical mode
@@ -330,41 +375,7 @@ def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True
                          f"may be damped or shifted by the integrator, not the physics. Use h <= "
                          f"{1.0 / (MIN_STEPS_PER_PERIOD * m.frequency_Hz):.2g} s")
     nyquist = 0.5 / sim.output_dt
-    flags = {}
-    if lam.size and solver in EXPLICIT_SOLVERS and math.isfinite(axle_Hz):
-        # the coupled axle mode: the eigenvalue nearest the undamped axle frequency
-        lam_axle = lam[int(np.argmin(np.abs(np.abs(lam.imag) - 2 * math.pi * axle_Hz)))]
-        numeric = math.log(max(float(rk4_amplification(lam_axle * h)), 1e-300)) / h
-        if lam_axle.real > 0 > numeric or (lam_axle.real < 0 and numeric < 2 * lam_axle.real - 1.0):
-            flags["twist_amplitude_note"] = (
-                f"the integrator, not the physics: at h = {h!r} s RK4 turns the axle mode's growth rate "
-                f"{lam_axle.real:.4g} 1/s (eigenvalue at {where}) into {numeric:.4g} 1/s")
-            found.append(f"simulation.h = {h!r} s: RK4 changes the axle mode's growth rate from {lam_axle.real:.4g} "
-                         f"to {numeric:.4g} 1/s, so the twist amplitude is the integrator's; the summary flags it. "
-                         f"Use h <= {1.0 / (MIN_STEPS_PER_PERIOD * axle_Hz):.2g} s")
-    if math.isfinite(axle_Hz):
-        samples = 1.0 / (axle_Hz * sim.output_dt)
-        if axle_Hz >= nyquist:
-            flags["twist_frequency_Hz"] = None
-            flags["twist_frequency_note"] = (f"not reported: the axle mode ({axle_Hz:.4g} Hz) lies above the output's "
-                                             f"Nyquist frequency {nyquist:.4g} Hz (output_dt = {sim.output_dt!r} s), "
-                                             f"so the sampled twist is aliased")
-            found.append(f"simulation.output_dt = {sim.output_dt!r} s: the output's Nyquist frequency {nyquist:.4g} Hz "
-                         f"is below the axle mode at {axle_Hz:.4g} Hz; the sampled twist would show an aliased "
-                         f"frequency, so the summary does not report one. Use output_dt <= "
-                         f"{1.0 / (MIN_SAMPLES_PER_PERIOD * axle_Hz):.2g} s")
-        if samples < MIN_SAMPLES_PER_PERIOD and "twist_amplitude_note" not in flags:
-            flags["twist_amplitude_note"] = (f"the axle mode ({axle_Hz:.4g} Hz) is sampled at {samples:.3g} rows per "
-                                             f"period (output_dt = {sim.output_dt!r} s): the amplitude from the "
-                                             f"sampled peaks may be low by up to "
-                                             f"{min(100.0, 100 * (1 - math.cos(math.pi / max(samples, 1.0)))):.0f} %")
-            if axle_Hz < nyquist:
-                found.append(f"simulation.output_dt = {sim.output_dt!r} s gives only {samples:.3g} rows per period "
-                             f"of the axle mode ({axle_Hz:.4g} Hz): the summary's twist amplitude is flagged. Use "
-                             f"output_dt <= {1.0 / (MIN_SAMPLES_PER_PERIOD * axle_Hz):.2g} s")
-        flags["output_nyquist_Hz"] = nyquist if flags else None
-        if flags["output_nyquist_Hz"] is None:
-            del flags["output_nyquist_Hz"]
+    flags = _twist_flags(params, solver, lam, where, axle_Hz, found)
     s0 = params.s0 if params.vehicle.mass == 0 else 0.0
     if params.vehicle.mass == 0 and not (-0.5 <= s0 <= 1.0):
         found.append(f"the nominal creep s0 = {s0:.4g} (track.s0, or from track.V = {params.V:.4g} m/s) is outside the "

@@ -290,6 +290,13 @@ def build_parser() -> argparse.ArgumentParser:
         prog="wheelset-drive",
         description="Self-excited torsional vibrations of an electric railway wheelset drive.")
     sub = parser.add_subparsers(dest="command", required=True)
+    for add in (_add_simulate, _add_studies, _add_stability, _add_sweep, _add_detect):
+        add(sub)
+    return parser
+
+
+def _add_simulate(sub) -> None:
+    """The ``simulate`` command: one drive or one vehicle."""
     p = sub.add_parser("simulate", help="run one simulation and write time series, config and summary")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
@@ -303,6 +310,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="do not draw overview.png")
     p.set_defaults(func=cmd_simulate)
 
+
+def _add_studies(sub) -> None:
+    """The ``paper`` and ``calibrate`` commands."""
     def study_options(p, config_help, default_out):
         p.add_argument("--config", help=config_help)
         p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
@@ -326,6 +336,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--write", metavar="FILE", help="also write the calibrated config here, e.g. runs/calibrated.toml")
     p.set_defaults(func=cmd_calibrate)
 
+
+def _add_stability(sub) -> None:
+    """The ``stability`` command."""
     p = sub.add_parser("stability", help="operating point, eigenvalues of the coupled system, stability maps")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
@@ -338,6 +351,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "together, e.g. drivetrain.c2+drivetrain.c3=0:1000:41); give twice for a 2-D map")
     p.set_defaults(func=cmd_stability)
 
+
+def _add_sweep(sub) -> None:
+    """The ``sweep`` command."""
     p = sub.add_parser("sweep", help="run many variants (resumable), on processes or a Dask cluster")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--param", action="append", metavar="NAME=VALUES",
@@ -358,6 +374,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_sweep)
 
+
+def _add_detect(sub) -> None:
+    """The ``detect`` command."""
     p = sub.add_parser("detect", help="detect a self-excited vibration in measured or simulated motor signals")
     p.add_argument("signals", metavar="SIGNALS.csv",
                    help="CSV with a header: t,i_a,i_b,i_c or t,i_s_alpha,i_s_beta (e.g. a timeseries.csv), "
@@ -367,7 +386,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--band", metavar="LO:HI", help="frequency band in Hz (default 20:400, or from --config)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty output folder")
     p.set_defaults(func=cmd_detect)
-    return parser
 
 
 def _print_warning(message, category, filename, lineno, file=None, line=None):

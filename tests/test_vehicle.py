@@ -447,3 +447,25 @@ def test_a_vehicle_run_that_newton_cannot_pass_stops_with_the_rows_before(tmp_pa
     data = result.timeseries.data
     assert result.status == "diverged" and result.timeseries.drive_names == v.axle_names
     assert 0 < len(data) and np.all(np.isfinite(data[:, 1]))
+
+
+def test_a_vehicle_time_series_is_the_one_format_with_each_drive_in_the_drives_columns(tmp_path):
+    """TimeSeries holds a drive's COLUMNS or a vehicle's vehicle_columns, nothing else; a vehicle's drive
+    series are the drive's format with the vehicle's t, V and x_vehicle."""
+    from models import COLUMNS, TimeSeries
+    from models.timeseries import vehicle_columns
+    cols = vehicle_columns(["front", "rear"])
+    data = np.arange(4.0 * len(cols)).reshape(4, len(cols))
+    ts = TimeSeries(data, cols)
+    assert ts.drive_names == ("front", "rear") and ts.drive("rear").columns == COLUMNS
+    assert np.array_equal(ts.drive("rear")["twist"], ts["rear.twist"]) and np.array_equal(ts.drive("front").t, ts.t)
+    ts.write_csv(tmp_path / "ts.csv")
+    again = TimeSeries.read_csv(tmp_path / "ts.csv")
+    assert again.columns == cols and np.array_equal(again.data, data)
+    with pytest.raises(KeyError, match="'middle'.*front, rear"):
+        ts.drive("middle")
+    with pytest.raises(ValueError, match="not a wheelset-drive time series"):
+        TimeSeries(data[:, :-1], cols[:-1])
+    (tmp_path / "bad.csv").write_text("t,V,x_vehicle,axle1.twist\n0,0,0,0\n")
+    with pytest.raises(ValueError, match="not a wheelset-drive time series"):
+        TimeSeries.read_csv(tmp_path / "bad.csv")
