@@ -15,31 +15,12 @@ from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
 
 
-def _load_simulate_config(args):
-    """The parameters of ``simulate``'s config: a ``DriveParameters``, or for a vehicle config
-    (``[locomotive]`` + ``[[axle]]``, docs/vehicle.md) a ``VehicleParameters``; ``--solver`` as
-    ``simulation.solver``."""
-    import tomllib
-
-    from .parameters import read_input_file
-    overrides = list(args.set or [])
-    if args.solver:
-        overrides.append(f'simulation.solver="{args.solver}"')
-    try:
-        data = tomllib.loads(read_input_file(Path(args.config)).decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError):
-        data = {}  # load_config gives the precise message
-    from .vehicle import is_vehicle_config, vehicle_from_dict
-    if is_vehicle_config(data):
-        return vehicle_from_dict(data, overrides)
-    return load_config(args.config, overrides)
-
-
 def cmd_simulate(args) -> int:
     from .checks import check_run
     from .simulate import SimulationDiverged, simulate
-
-    params = _load_simulate_config(args)
+    from .vehicle import load_drive_or_vehicle
+    overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
+    params = load_drive_or_vehicle(args.config, overrides)
     drives = getattr(params, "axles", (params,))
     out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result

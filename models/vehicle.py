@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, parse_override, read_input_file
+from .parameters import (SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, load_config, parse_override,
+                         read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
 
@@ -263,6 +264,16 @@ def load_vehicle_config(path, overrides=()) -> VehicleParameters:
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     return vehicle_from_dict(data, overrides)
+
+
+def load_drive_or_vehicle(path, overrides=()) -> DriveParameters | VehicleParameters:
+    """A vehicle config's ``VehicleParameters`` (``[locomotive]`` + ``[[axle]]``), or else a drive config's
+    ``DriveParameters`` (``load_config``, which also gives the message for a file that is not valid TOML)."""
+    try:
+        data = tomllib.loads(read_input_file(Path(path)).decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError):
+        data = {}
+    return vehicle_from_dict(data, overrides) if is_vehicle_config(data) else load_config(path, overrides)
 
 
 # ----------------------------------------------------------------------------------------------
