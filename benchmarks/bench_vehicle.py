@@ -5,7 +5,8 @@
 Each vehicle is ``models.vehicle.add_vehicle`` with the base drive on every axle (Polach's dry law, creep
 relaxation, rolling start at 6 m/s): one axle, one two-axle bogie, Bo'Bo' and Co'Co'. Prints the median wall
 time per simulated second (integration only: ``SimulationResult.wall_time``; rounds interleaved so that
-machine noise hits every case alike), the cost per drive and its ratio to n × the one-drive cost (target: at most 1.15).
+machine noise hits every case alike), the cost per drive and its ratio to n × the one-drive cost (target: at
+most 1.15).
 """
 import argparse
 import os

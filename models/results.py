@@ -50,7 +50,7 @@ class SimulationResult:
     or of a vehicle (a ``models.vehicle.VehicleParameters``, the series :func:`~models.timeseries.vehicle_columns`,
     ``E_el`` the sum over its drives and ``E_el_drives`` each drive's, front first)."""
 
-    params: object
+    params: object  # a DriveParameters, or a models.vehicle.VehicleParameters (vehicle imports this module)
     timeseries: TimeSeries
     solver: str
     steps: int

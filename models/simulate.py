@@ -37,7 +37,8 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
         if not isinstance(params, VehicleParameters):
             raise ConfigTypeError(f"simulate(params={params!r:.80}): params is a {type(params).__name__}; must be a "
                                   f"DriveParameters, e.g. load_config('runs/base.toml') or DriveParameters(), or a "
-                                  f"VehicleParameters, e.g. models.vehicle.load_vehicle_config('runs/locomotive_bobo.toml')")
+                                  f"VehicleParameters, e.g. "
+                                  f"models.vehicle.load_vehicle_config('runs/locomotive_bobo.toml')")
     if solver is not None and not isinstance(solver, str):
         raise ConfigTypeError(f"simulate(solver={solver!r}): must be a str, one of {', '.join(SOLVERS)}, or None "
                               f"(simulation.solver)")

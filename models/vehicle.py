@@ -323,9 +323,9 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
             N0 = (p.wheel_normal_force("l"), p.wheel_normal_force("r"))
             loads[i] = (lambda mbs, t, i=i, N0=N0: (N0[0] + 0.5 * transfer(mbs, t)[i],
                                                     N0[1] + 0.5 * transfer(mbs, t)[i]))
-    for i, p in enumerate(vehicle.axles):
-        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=node, sensors=sensors, name=vehicle.axle_names[i],
-                                      normal_force=loads[i], creep_function=creep_function))
+    for p, axle, load in zip(vehicle.axles, vehicle.axle_names, loads):
+        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=node, sensors=sensors, name=axle,
+                                      normal_force=load, creep_function=creep_function))
     return items
 
 
