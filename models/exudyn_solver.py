@@ -1,7 +1,8 @@
 """The two Exudyn solvers of the drive: ``exudyn-rk4`` (RK44 on the reduced gear form) and
 ``exudyn-implicit`` (trapezoidal rule on the true gear constraint). Each builds a system with
 ``models.exudyn_drive.add_drive``, assembles it and solves it in pieces, with the same result type as the
-reference model."""
+reference model. The piecewise solve with its divergence check (:func:`solve_in_pieces`) is the vehicle's
+too (``models.vehicle.simulate_vehicle``)."""
 from __future__ import annotations
 
 import time
