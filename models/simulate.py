@@ -2,13 +2,10 @@
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
 
 from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
 from .results import Progress, SimulationDiverged, SimulationResult
-
-if TYPE_CHECKING:
-    from .vehicle import VehicleParameters
+from .vehicle import VehicleParameters, simulate_vehicle
 
 __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
@@ -32,13 +29,11 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
 
     from .checks import check_run
     is_drive = isinstance(params, DriveParameters)
-    if not is_drive:
-        from .vehicle import VehicleParameters, simulate_vehicle
-        if not isinstance(params, VehicleParameters):
-            raise ConfigTypeError(f"simulate(params={params!r:.80}): params is a {type(params).__name__}; must be a "
-                                  f"DriveParameters, e.g. load_config('runs/base.toml') or DriveParameters(), or a "
-                                  f"VehicleParameters, e.g. "
-                                  f"models.vehicle.load_vehicle_config('runs/locomotive_bobo.toml')")
+    if not is_drive and not isinstance(params, VehicleParameters):
+        raise ConfigTypeError(f"simulate(params={params!r:.80}): params is a {type(params).__name__}; must be a "
+                              f"DriveParameters, e.g. load_config('runs/base.toml') or DriveParameters(), or a "
+                              f"VehicleParameters, e.g. models.vehicle.load_vehicle_config("
+                              f"'runs/locomotive_bobo.toml')")
     if solver is not None and not isinstance(solver, str):
         raise ConfigTypeError(f"simulate(solver={solver!r}): must be a str, one of {', '.join(SOLVERS)}, or None "
                               f"(simulation.solver)")
