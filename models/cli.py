@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import atexit
 import math
 import os
 import sys
@@ -16,70 +15,18 @@ from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
 
 
-def cmd_simulate_vehicle(args, overrides) -> int:
-    """``simulate`` of a vehicle config (``[locomotive]`` + ``[[axle]]``, docs/vehicle.md)."""
-    import json
-
-    from .checks import check_run
-    from .output import atomic_write
-    from .vehicle import load_vehicle_config, simulate_vehicle, vehicle_summary, write_vehicle_csv
-    vehicle = load_vehicle_config(args.config, overrides)
-    solver = args.solver or vehicle.axles[0].simulation.solver
-    out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
-    prepare_out(out_dir, args.force, inputs=[args.config])
-    for p in vehicle.axles:
-        check_run(p, solver, allow_large=args.allow_large, emit=False)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    from .vehicle import VehicleDiverged
-    try:
-        cols, data, energies, wall = simulate_vehicle(vehicle, solver)
-    except VehicleDiverged as exc:
-        write_vehicle_csv(out_dir / "timeseries.csv", *exc.result[:2])
-        print(f"error: {exc}\npartial time series written to {out_dir}/timeseries.csv", file=sys.stderr)
-        return 1
-    except RuntimeError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    write_vehicle_csv(out_dir / "timeseries.csv", cols, data)
-    atomic_write(out_dir / "config.toml", Path(args.config).read_text(encoding="utf-8"))
-    summary = vehicle_summary(vehicle, cols, data, energies, solver, wall)
-    atomic_write(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
-    print(f"{solver}: {vehicle.arrangement or list(vehicle.bogies)}, {vehicle.n_axles} driven axles, "
-          f"{vehicle.mass / 1e3:g} t, to t = {summary['t_end_s']:g} s in {wall:.3f} s wall")
-    print(f"V: {summary['V_start_m_s']:.4g} -> {summary['V_end_m_s']:.4g} m/s; E_el per axle [kWs]: "
-          + ", ".join(f"{e:.1f}" for e in summary["E_el_kWs"]))
-    for k in range(vehicle.n_axles):
-        a = summary[f"axle{k + 1}"]
-        print(f"  axle{k + 1}: twist amplitude (last 20 %) {a['twist_amplitude_rad']:.4g} rad, mean creep "
-              f"{a['slip_l_mean']:.4f}")
-    print(f"written: {out_dir}/timeseries.csv, config.toml, summary.json")
-    return 0
-
-
-def _is_vehicle_config(path) -> bool:
-    import tomllib
-
-    from .parameters import read_input_file
-    from .vehicle import is_vehicle_config
-    try:
-        return is_vehicle_config(tomllib.loads(read_input_file(Path(path)).decode("utf-8")))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError):
-        return False  # load_config gives the precise message
-
-
 def cmd_simulate(args) -> int:
+    from .checks import check_run
     from .simulate import SimulationDiverged, simulate
-
-    overrides = list(args.set or [])
-    if _is_vehicle_config(args.config):
-        return cmd_simulate_vehicle(args, overrides)
-    if args.solver:
-        overrides.append(f'simulation.solver="{args.solver}"')
-    params = load_config(args.config, overrides)
+    from .vehicle import load_drive_or_vehicle
+    overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
+    params = load_drive_or_vehicle(args.config, overrides)
+    drives = getattr(params, "axles", (params,))
     out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result
-    from .checks import check_run
-    check_run(params, allow_large=args.allow_large, stream_dir=out_dir, emit=False)  # refusals before mkdir
+    for p in drives:  # refusals before mkdir (a vehicle's series is not streamed)
+        check_run(p, params.simulation.solver, allow_large=args.allow_large,
+                  stream_dir=out_dir if p is params else None, emit=False)
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
         result = simulate(params, progress=not args.quiet, allow_large=args.allow_large,
@@ -90,24 +37,35 @@ def cmd_simulate(args) -> int:
         return 1
     write_run(out_dir, result)
     written = "timeseries.csv, config.toml, summary.json"
-    if not args.no_plot and "timeseries_file" not in result.extra:  # a streamed run's series is not in memory
-        from .analysis.figures import overview
+    if not args.no_plot and "timeseries_file" not in result.extra and not result.timeseries.drive_names:
+        from .analysis.figures import overview  # a streamed run's series is not in memory
         overview(result.timeseries, out_dir / "overview.png", f"{Path(args.config).name}: {result.solver}", params)
         written += ", overview.png"
     s = result.summary()
     print(f"{s['solver']}: {s['steps']} steps of h = {s['h_s']:g} s to t = {s['t_end_s']:g} s "
           f"in {s['wall_time_s']:.3f} s wall")
     print(f"P_el = {s['P_el_kW']:.3f} kW (mean power, Eq. 7), E_el = {s['E_el_kWs']:.3f} kWs")
-    if "twist_amplitude_rad" in s:
-        freq = s["twist_frequency_Hz"]
-        print(f"twist amplitude (last 20 %) = {s['twist_amplitude_rad']:.4g} rad at "
-              + (f"{freq:.1f} Hz" if freq is not None else "(frequency not reported: aliased)")
-              + f"; mean creep {s['slip_l_mean']:.4f}")
-        for note in ("twist_frequency_note", "twist_amplitude_note"):
-            if note in s:
-                print(f"  note: {s[note]}")
+    if result.timeseries.drive_names:
+        print(f"vehicle: {s['arrangement']}, {s['axles']} driven axles, {s['mass_kg'] / 1e3:g} t, "
+              f"V {s['V_start_m_s']:.4g} -> {s['V_end_m_s']:.4g} m/s")
+    for name, figures in [(name, s[name]) for name in result.timeseries.drive_names] or [("", s)]:
+        _print_twist(f"{name}: " if name else "", figures)
     print(f"written: {out_dir}/{written}")
     return 0
+
+
+def _print_twist(label, s):
+    """The twist and creep lines of a drive's summary figures ``s``."""
+    if "twist_amplitude_rad" not in s:
+        return
+    freq = s["twist_frequency_Hz"]
+    energy = f"E_el {s['E_el_kWs']:.1f} kWs, " if label else ""
+    print(f"{label}{energy}twist amplitude (last 20 %) = {s['twist_amplitude_rad']:.4g} rad at "
+          + (f"{freq:.1f} Hz" if freq is not None else "(frequency not reported: aliased)")
+          + f"; mean creep {s['slip_l_mean']:.4f}")
+    for note in ("twist_frequency_note", "twist_amplitude_note"):
+        if note in s:
+            print(f"  note: {s[note]}")
 
 
 def cmd_paper(args) -> int:
@@ -313,6 +271,13 @@ def build_parser() -> argparse.ArgumentParser:
         prog="wheelset-drive",
         description="Self-excited torsional vibrations of an electric railway wheelset drive.")
     sub = parser.add_subparsers(dest="command", required=True)
+    for add in (_add_simulate, _add_studies, _add_stability, _add_sweep, _add_detect):
+        add(sub)
+    return parser
+
+
+def _add_simulate(sub) -> None:
+    """The ``simulate`` command: one drive or one vehicle."""
     p = sub.add_parser("simulate", help="run one simulation and write time series, config and summary")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
@@ -326,6 +291,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="do not draw overview.png")
     p.set_defaults(func=cmd_simulate)
 
+
+def _add_studies(sub) -> None:
+    """The ``paper`` and ``calibrate`` commands."""
     def study_options(p, config_help, default_out):
         p.add_argument("--config", help=config_help)
         p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
@@ -349,6 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--write", metavar="FILE", help="also write the calibrated config here, e.g. runs/calibrated.toml")
     p.set_defaults(func=cmd_calibrate)
 
+
+def _add_stability(sub) -> None:
+    """The ``stability`` command."""
     p = sub.add_parser("stability", help="operating point, eigenvalues of the coupled system, stability maps")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
@@ -361,6 +332,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "together, e.g. drivetrain.c2+drivetrain.c3=0:1000:41); give twice for a 2-D map")
     p.set_defaults(func=cmd_stability)
 
+
+def _add_sweep(sub) -> None:
+    """The ``sweep`` command."""
     p = sub.add_parser("sweep", help="run many variants (resumable), on processes or a Dask cluster")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--param", action="append", metavar="NAME=VALUES",
@@ -381,6 +355,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=cmd_sweep)
 
+
+def _add_detect(sub) -> None:
+    """The ``detect`` command."""
     p = sub.add_parser("detect", help="detect a self-excited vibration in measured or simulated motor signals")
     p.add_argument("signals", metavar="SIGNALS.csv",
                    help="CSV with a header: t,i_a,i_b,i_c or t,i_s_alpha,i_s_beta (e.g. a timeseries.csv), "
@@ -390,7 +367,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--band", metavar="LO:HI", help="frequency band in Hz (default 20:400, or from --config)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty output folder")
     p.set_defaults(func=cmd_detect)
-    return parser
 
 
 def _print_warning(message, category, filename, lineno, file=None, line=None):
@@ -401,70 +377,9 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
-class _DeferNumbaBlasProbe:
-    """Keeps numba from importing scipy.linalg when it loads its first kernel: 0.15-0.2 s of a short command's
-    start-up (``benchmarks/bench_sweep.py``).
-
-    numba's ``numba.np.arraymath`` probes for BLAS once, when it is imported (at numba's first compile or cache
-    load), by importing ``scipy.linalg.cython_blas``. The flag it sets only chooses between BLAS and a plain loop
-    inside ``np.correlate``/``np.convolve``, which no kernel of this package uses; ``np.dot`` and ``np.linalg``
-    look for scipy at their own compile time, and still find it, since the probe is put back right after.
-
-    An import hook (``sys.meta_path``) that acts only when ``numba.np.arraymath`` is imported, so commands that
-    never compile do not import numba; it wraps that module's loader and removes itself. Installed by
-    :func:`main`: in the command-line process, and in a process that calls :func:`main` itself (the tests);
-    where the package is only imported as a library, numba is left as it is."""
-
-    def find_spec(self, name, path=None, target=None):
-        if name != "numba.np.arraymath":
-            return None
-        sys.meta_path.remove(self)
-        import importlib.util
-        spec = importlib.util.find_spec(name)
-        if spec is None or not hasattr(spec.loader, "exec_module") or "scipy.linalg" in sys.modules:
-            return spec  # nothing to save (scipy is loaded anyway), or a loader this hook does not know
-        spec.loader = _ProbeDeferringLoader(spec.loader)
-        return spec
-
-    @classmethod
-    def install(cls):
-        if "numba.np.arraymath" not in sys.modules and not any(isinstance(f, cls) for f in sys.meta_path):
-            sys.meta_path.insert(0, cls())
-
-
-class _ProbeDeferringLoader:
-    """The loader of ``numba.np.arraymath`` with numba's BLAS probe made to fail while the module runs (see
-    :class:`_DeferNumbaBlasProbe`); everything else is the real loader's."""
-
-    def __init__(self, loader):
-        self._loader = loader
-
-    def __getattr__(self, name):
-        return getattr(self._loader, name)
-
-    def create_module(self, spec):
-        return self._loader.create_module(spec)
-
-    def exec_module(self, module):
-        import numba.np.linalg as numba_linalg
-        probe = numba_linalg.ensure_blas
-
-        def no_probe():
-            raise ImportError("BLAS probe deferred by wheelset-drive")
-
-        numba_linalg.ensure_blas = no_probe
-        try:
-            self._loader.exec_module(module)
-        finally:
-            numba_linalg.ensure_blas = probe
-            if getattr(module, "ensure_blas", None) is no_probe:  # its own ``from numba.np.linalg import``
-                module.ensure_blas = probe
-
-
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    _DeferNumbaBlasProbe.install()
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():
@@ -491,39 +406,8 @@ def main(argv=None) -> int:
 
 
 def run() -> None:
-    """The ``wheelset-drive`` console script: :func:`main`, then a fast exit.
-
-    Python's teardown of a process that has loaded numba (freeing every module and compiled library) takes
-    0.1-0.14 s, a fifth of a short command (measured with ``benchmarks/bench_sweep.py``). Every file a command
-    writes is closed when :func:`main` returns, so the exit handlers run (``atexit``: logging, multiprocessing,
-    numba's, matplotlib's), stdout and stderr are flushed, and the process ends with ``os._exit``, without the
-    teardown. The normal way out is taken instead, with Python's own messages and exit codes, for an exception
-    that escapes :func:`main` (a bug), under a profiler, tracer or debugger, with a thread still running, and
-    when a flush fails (a closed pipe, a full disk)."""
-    code = main()
-    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)  # CPython's own, the one sys.exit would run
-    if run_exit_handlers is None or _observed() or not (code is None or isinstance(code, int)):
-        sys.exit(code)
-    run_exit_handlers()  # they are cleared once run: a sys.exit below does not run them twice
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except (OSError, ValueError):
-        sys.exit(code)  # Python reports it and sets its own exit status (120)
-    os._exit(code or 0)
-
-
-def _observed() -> bool:
-    """Whether a profiler, tracer or debugger is attached (they write their data at exit) or a thread other
-    than the main one is still running (the normal exit waits for it)."""
-    import threading
-    if sys.getprofile() is not None or sys.gettrace() is not None:
-        return True
-    monitoring = getattr(sys, "monitoring", None)  # Python 3.12+: cProfile, coverage and pdb register here
-    if monitoring is not None and any(monitoring.get_tool(tool) is not None for tool in range(6)):
-        return True
-    main_thread = threading.main_thread()
-    return any(t is not main_thread and t.is_alive() and not t.daemon for t in threading.enumerate())
+    """The ``wheelset-drive`` console script."""
+    sys.exit(main())
 
 
 if __name__ == "__main__":
