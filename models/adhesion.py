@@ -1,192 +1,205 @@
-"""Wheel–rail adhesion laws μ(s, w): the paper's Eq. (4) and Polach's creep-force law.
+"""The registry of the wheel–rail adhesion laws μ(s, w), and the front every dispatcher asks.
 
-Every law has the same interface, ``law.mu(s, w)``, with the longitudinal creep ``s = (r·ω − V)/V``
-[–] and the slip velocity ``w = r·ω − V`` [m/s]. Eq. (4) uses only ``s``; Polach's law needs ``w`` too,
-because its friction coefficient falls with the slip velocity. Both are odd in ``s``:
-``μ(−s, −w) = −μ(s, w)`` (MODEL-NOTES, Equations 7).
+A law is one module of ``models/laws/`` (``eq4.py``: the paper's Eq. (4) with Table 1; ``polach.py``:
+Polach's creep-force law) that owns its μ, ∂μ, symbolic form for Exudyn, config keys, named sets and
+checks, its number of coefficients and whether it depends on the slip velocity (``models.laws.base``).
+Every law has the same interface, ``law.mu(s, w)``, with the longitudinal creep ``s = (r·ω − V)/V`` [–]
+and the slip velocity ``w = r·ω − V`` [m/s]; every law is odd in ``s``: ``μ(−s, −w) = −μ(s, w)``
+(MODEL-NOTES, Equations 7).
 
-The hot-path functions :func:`eq4_mu` and :func:`polach_mu` are plain scalar code over a coefficient
-vector ``c``, so the same code serves the Exudyn user functions and the numba-compiled reference RK4.
-:func:`law_mu` dispatches on the law's integer ``kind``.
+This module lists the laws (:data:`LAWS`, one line per law of the package: a law's ``kind`` is its place
+there) and builds from them what the others dispatch on: :func:`law_mu` and :func:`law_dmu` (the Python
+path: Exudyn's Python user functions, the stability model's Jacobian), :func:`make_law` (the config),
+:data:`N_COEFFS` (the width of the compiled coefficient tables); ``models.compiled`` builds the compiled
+dispatch and the Exudyn builder the symbolic one from :func:`laws`. Nothing outside ``models/laws/`` names
+a law.
+
+A user adds a law without touching the package: subclass ``models.laws.base.AdhesionLaw`` and call
+:func:`register`. Its ``kind`` is then drawn from the hash of its code (:func:`registry_stamp`), so that
+compiled code cached under a kind always holds that law's code.
+
+Adding a law to the package: a module in ``models/laws/`` and its class in :data:`LAWS`.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+import hashlib
+import inspect
+from pathlib import Path
 
-KIND_EQ4 = 0
-KIND_POLACH = 1
+from .laws.base import AdhesionLaw, LawConfigError, finite_numbers, unknown_name
+from .laws.eq4 import EQ4_DRY, EQ4_WET, Eq4Law
+from .laws.eq4 import dmu_ds as eq4_dmu
+from .laws.polach import POLACH_SETS, PolachLaw
+from .laws.polach import dmu as polach_dmu
+from .laws.polach import mu as polach_mu
+
+#: The package's laws, one line each; a law's ``kind`` is its index here.
+LAWS = (
+    Eq4Law,
+    PolachLaw,
+)
+for _kind, _law in enumerate(LAWS):
+    _law.kind = _kind
+KIND_EQ4 = Eq4Law.kind
+KIND_POLACH = PolachLaw.kind
+
+#: The width of the compiled coefficient tables: the most coefficients a law of the package has. A law
+#: registered at run time may have as many, not more.
+N_COEFFS = max(law.N_COEFFS for law in LAWS)
+
+#: Kinds of laws registered at run time start here (below: the package's laws, by index).
+REGISTERED_KIND_BASE = 1 << 20
+
+EQ4_SETS = Eq4Law.SETS
+ADHESION_NAMES = tuple(name for law in LAWS for name in law.SETS)  # the package's named sets
+
+_registered = {}     # NAME -> law class registered at run time
+_by_kind = {law.kind: law for law in LAWS}
+_listeners = []
+_stamp = None
 
 
 def eq4_mu(s, c):
-    """Traction coefficient of the paper's Eq. (4), read as in MODEL-NOTES 7, odd in ``s``:
-
-        μ(s) = 0.3·[a + e^(−s) + tanh((b/c)·s)/2 + d·atan(e·s) + e^(f·s)],   s ≥ 0
-        μ(s) = −μ(−s),                                                     s < 0
-
-    ``c = (a, b_c, d, e, f)``. Note the dry set gives μ(0⁺) = 0.3: the law jumps at s = 0.
-    """
-    if s < 0.0:
-        x = -s
-        sign = -1.0
-    else:
-        x = s
-        sign = 1.0
-    mu = 0.3 * (c[0] + math.exp(-x) + 0.5 * math.tanh(c[1] * x) + c[2] * math.atan(c[3] * x)
-                + math.exp(c[4] * x))
-    return sign * mu
+    """μ(s) of Eq. (4) with ``c = (a, b_c, d, e, f)`` (``models.laws.eq4.mu``)."""
+    return Eq4Law.scalar_mu(s, 0.0, c)
 
 
-def polach_mu(s, w, c):
-    """Polach's creep-force law (O. Polach, Wear 258 (2005) 992–1000, Eqs. 8, 9, 13, 14), longitudinal
-    creep only, as a traction coefficient F/Q:
-
-        μ_w  = μ0·[(1 − A)·e^(−B·|w|) + A]                   friction falling with slip velocity
-        ε    = (2/3)·C·π·a²·b / (Q·μ_w) · |s|                 gradient of tangential stress
-        F/Q  = (2·μ_w/π)·[k_A·ε/(1 + (k_A·ε)²) + atan(k_S·ε)]
-        C    = (3/8)·(G/a)·c11                               contact shear stiffness [N/m³]
-
-    ``c = (mu0, A, B, kA, kS, stiffness)`` with ``stiffness = (2/3)·C·π·a²·b / Q`` precomputed by
-    :class:`PolachLaw` (dimensionless). Odd in ``s``.
-    """
-    if s < 0.0:
-        x = -s
-        sign = -1.0
-    else:
-        x = s
-        sign = 1.0
-    mu_w = c[0] * ((1.0 - c[1]) * math.exp(-c[2] * abs(w)) + c[1])
-    eps = c[5] * x / mu_w
-    ka_eps = c[3] * eps
-    return sign * (2.0 * mu_w / math.pi) * (ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(c[4] * eps))
+def laws() -> tuple:
+    """Every law class, the package's then the registered ones, each with its ``kind``."""
+    return LAWS + tuple(_registered.values())
 
 
-def eq4_dmu(s, c):
-    """dμ/ds of :func:`eq4_mu` (even in s); for s = 0 the right-hand derivative."""
-    x = -s if s < 0.0 else s
-    sech = 1.0 / math.cosh(c[1] * x)
-    ex = c[3] * x
-    return 0.3 * (-math.exp(-x) + 0.5 * c[1] * sech * sech + c[2] * c[3] / (1.0 + ex * ex) + c[4] * math.exp(c[4] * x))
+def registered_laws() -> tuple:
+    """The laws registered at run time (:func:`register`), not part of the package."""
+    return tuple(_registered.values())
 
 
-def polach_dmu(s, w, c):
-    """(∂μ/∂s, ∂μ/∂w) of :func:`polach_mu`; both even in (s, w)."""
-    x = -s if s < 0.0 else s
-    aw = abs(w)
-    mu0, A, B, kA, kS, stiffness = c[0], c[1], c[2], c[3], c[4], c[5]
-    e = math.exp(-B * aw)
-    mu_w = mu0 * ((1.0 - A) * e + A)
-    eps = stiffness * x / mu_w
-    ka_eps = kA * eps
-    ks_eps = kS * eps
-    F = ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(ks_eps)
-    dF = kA * (1.0 - ka_eps * ka_eps) / (1.0 + ka_eps * ka_eps) ** 2 + kS / (1.0 + ks_eps * ks_eps)
-    dmu_ds = (2.0 / math.pi) * dF * stiffness
-    dmu_w_daw = -mu0 * (1.0 - A) * B * e
-    dmu_dw = (2.0 / math.pi) * (F - eps * dF) * dmu_w_daw
-    return dmu_ds, dmu_dw
-
-
-def law_dmu(kind, s, w, c):
-    """(∂μ/∂s, ∂μ/∂w) of the law ``kind``; Eq. (4) does not depend on w."""
-    if kind == KIND_EQ4:
-        return eq4_dmu(s, c), 0.0
-    return polach_dmu(s, w, c)
+def law_of_kind(kind: int):
+    """The law class of ``kind``."""
+    return _by_kind[kind]
 
 
 def law_mu(kind, s, w, c):
-    """μ(s, w) of the law ``kind`` (:data:`KIND_EQ4` or :data:`KIND_POLACH`) with coefficients ``c``."""
-    if kind == KIND_EQ4:
-        return eq4_mu(s, c)
-    return polach_mu(s, w, c)
+    """μ(s, w) of the law ``kind`` with coefficients ``c``."""
+    return _by_kind[kind].scalar_mu(s, w, c)
 
 
-@dataclass(frozen=True)
-class Eq4Law:
-    """The paper's Eq. (4) with coefficients (a, b/c, d, e, f); Table 1 gives ``DRY`` and ``WET``."""
-
-    a: float
-    b_c: float
-    d: float
-    e: float
-    f: float
-    name: str = "custom"
-
-    kind = KIND_EQ4
-
-    @property
-    def coefficients(self) -> tuple:
-        return (float(self.a), float(self.b_c), float(self.d), float(self.e), float(self.f))
-
-    def mu(self, s, w=0.0):
-        """Traction coefficient μ(s) [–]; ``w`` is accepted for interface symmetry and ignored."""
-        return eq4_mu(s, self.coefficients)
+def law_dmu(kind, s, w, c):
+    """(∂μ/∂s, ∂μ/∂w) of the law ``kind`` with coefficients ``c`` (∂μ/∂w = 0 for a law of s alone)."""
+    return _by_kind[kind].scalar_dmu(s, w, c)
 
 
-#: Paper, Table 1.
-EQ4_DRY = Eq4Law(a=-1.0, b_c=100.0, d=1.75, e=0.7, f=-7.0, name="dry")
-EQ4_WET = Eq4Law(a=-2.0, b_c=25.0, d=1.25, e=1.0, f=-0.5, name="wet")
+def set_names() -> tuple:
+    """The named parameter sets of every law ("dry", "wet", "polach-dry", ...), as configs give them."""
+    return tuple(name for law in laws() for name in law.SETS)
 
 
-@dataclass(frozen=True)
-class PolachLaw:
-    """Polach's creep-force law (Wear 258, 2005) for one wheel, longitudinal direction.
-
-    ==========  ======  ==========================================================================
-    parameter   unit    description and source
-    ==========  ======  ==========================================================================
-    mu0         –       maximum friction coefficient at zero slip velocity (Polach 2005, Table 2)
-    A           –       ratio μ∞/μ0 of friction at infinite to zero slip velocity (Polach 2005)
-    B           s/m     exponential rate of friction decrease with slip velocity (Polach 2005)
-    kA          –       reduction factor in the area of adhesion (Polach 2005)
-    kS          –       reduction factor in the area of slip, kS ≤ kA ≤ 1 (Polach 2005)
-    Q           N       wheel normal load
-    a, b        m       contact ellipse semi-axes, longitudinal and lateral (assumed 6 mm, 5 mm:
-                        Hertz contact of a ≈ 0.46 m wheel under ≈ 47 kN; see MODEL-NOTES)
-    G           Pa      shear modulus of wheel and rail steel (8.0e10)
-    c11         –       Kalker's longitudinal creepage coefficient (4.12 for a/b ≈ 1.2, ν = 0.28;
-                        Kalker 1967 tables)
-    ==========  ======  ==========================================================================
-
-    The dry and wet parameter sets (``POLACH_DRY``, ``POLACH_WET``) are the ones Polach (2005, Table 2)
-    fitted to measured locomotive creep curves; as the original could not be consulted here, they
-    are quoted from the literature that reproduces that table. Change them through
-    ``[track.adhesion]`` in the config.
-    """
-
-    mu0: float
-    A: float
-    B: float
-    kA: float
-    kS: float
-    Q: float
-    a: float = 0.006
-    b: float = 0.005
-    G: float = 8.0e10
-    c11: float = 4.12
-    name: str = "polach"
-
-    kind = KIND_POLACH
-
-    @property
-    def shear_stiffness(self) -> float:
-        """C = (3/8)·(G/a)·c11 [N/m³] (Polach 2005, Eq. 13)."""
-        return 0.375 * self.G / self.a * self.c11
-
-    @property
-    def coefficients(self) -> tuple:
-        stiffness = (2.0 / 3.0) * self.shear_stiffness * math.pi * self.a ** 2 * self.b / self.Q
-        return (float(self.mu0), float(self.A), float(self.B), float(self.kA), float(self.kS), stiffness)
-
-    def mu(self, s, w):
-        """Traction coefficient F/Q [–] at creep ``s`` [–] and slip velocity ``w`` [m/s]."""
-        return polach_mu(s, w, self.coefficients)
+def make_law(spec, normal_force, key="track.adhesion"):
+    """The law of a ``track.adhesion`` value: a set's name or an inline table, on a wheel of load
+    ``normal_force`` [N]; raises :class:`LawConfigError` naming ``key``, the value and what is allowed."""
+    candidates = laws()
+    if isinstance(spec, str):
+        for law in candidates:
+            if spec in law.SETS:
+                return law.from_set(spec, normal_force)
+        raise LawConfigError(unknown_name(key, spec, set_names()) + ", or an inline table "
+                             + " or ".join(law.table_form() for law in candidates))
+    if isinstance(spec, dict):
+        for law in candidates:
+            if law.accepts_table(spec):
+                keys = [k for k in law.TABLE_KEYS + law.TABLE_OPTIONAL if k in spec]
+                return law.from_table(finite_numbers(spec, keys, key), normal_force, key)
+        raise LawConfigError(f"{key} = {spec!r}: an inline table needs exactly the keys "
+                             + " or ".join(law.table_form(long=True) for law in candidates))
+    raise LawConfigError(f"{key} = {spec!r}: must be one of {', '.join(set_names())} or an inline table")
 
 
-#: Polach (2005), Table 2, dry and wet rail (without the load Q, which the wheelset supplies).
-POLACH_SETS = {
-    "polach-dry": dict(mu0=0.55, A=0.40, B=0.60, kA=1.00, kS=0.40),
-    "polach-wet": dict(mu0=0.30, A=0.40, B=0.20, kA=0.30, kS=0.10),
-}
-EQ4_SETS = {"dry": EQ4_DRY, "wet": EQ4_WET}
-ADHESION_NAMES = tuple(EQ4_SETS) + tuple(POLACH_SETS)
+def register(law):
+    """Add the law class ``law`` (a subclass of ``models.laws.base.AdhesionLaw``) to the registry, so that
+    configs may name its sets and tables and every solver and the stability model run it; returns it (so
+    it can decorate the class). A law registered again under the same ``NAME`` replaces the earlier one.
+    Register before the first run that uses it: a kernel compiled earlier in the process for patches, a
+    vehicle or the table fallback does not know the law (its creep torque is NaN, the run stops)."""
+    if not (isinstance(law, type) and issubclass(law, AdhesionLaw)):
+        raise TypeError(f"register({law!r}): a law is a subclass of models.laws.base.AdhesionLaw")
+    if not law.NAME or any(law.NAME == known.NAME for known in LAWS):
+        raise ValueError(f"register({law.__name__}): NAME = {law.NAME!r} must be a new name; taken: "
+                         f"{', '.join(known.NAME for known in LAWS)}")
+    if not 1 <= law.N_COEFFS <= N_COEFFS:
+        raise ValueError(f"register({law.__name__}): N_COEFFS = {law.N_COEFFS}: the compiled tables hold 1 to "
+                         f"{N_COEFFS} coefficients; a law with more goes into the package (models/adhesion.py: LAWS)")
+    for attribute in ("scalar_mu", "scalar_dmu", "symbolic"):
+        if not callable(getattr(law, attribute)):
+            raise ValueError(f"register({law.__name__}): {attribute} must be a function (s, w, c)")
+    others = [name for known in laws() if known.NAME != law.NAME for name in known.SETS]
+    clash = [name for name in law.SETS if name in others]
+    if clash:
+        raise ValueError(f"register({law.__name__}): the set name {clash[0]!r} is another law's")
+    unregister(law.NAME)
+    law.kind = REGISTERED_KIND_BASE + int(_code_hash(law)[:10], 16)
+    _registered[law.NAME] = law
+    _by_kind[law.kind] = law
+    _changed()
+    return law
+
+
+def unregister(law) -> None:
+    """Remove a law registered with :func:`register` (its class or ``NAME``); nothing if it is not there."""
+    name = law if isinstance(law, str) else law.NAME
+    old = _registered.pop(name, None)
+    if old is not None:
+        del _by_kind[old.kind]
+        _changed()
+
+
+def on_change(listener) -> None:
+    """Call ``listener()`` whenever a law is registered or removed (``models.compiled`` rebuilds its
+    dispatch)."""
+    _listeners.append(listener)
+
+
+def registry_stamp() -> str:
+    """A hash identifying the registered laws: each law's name, kind, width and the source of its μ and ∂μ
+    (the whole file that defines them). Part of the key under which compiled kernels may be cached."""
+    global _stamp
+    if _stamp is None:
+        digest = hashlib.sha256()
+        for law in laws():
+            digest.update(f"{law.NAME}:{law.kind}:".encode())
+            digest.update(_code_hash(law).encode())
+        _stamp = digest.hexdigest()
+    return _stamp
+
+
+def _changed():
+    global _stamp
+    _stamp = None
+    for listener in _listeners:
+        listener()
+
+
+def _code_hash(law) -> str:
+    """A hash of the law's width, its slip-velocity flag and the code of its μ and ∂μ: the source files
+    that define them (helpers beside them count), else their source, else their byte code."""
+    digest = hashlib.sha256(f"{law.NAME}:{law.N_COEFFS}:{law.USES_SLIP_VELOCITY}".encode())
+    for text in dict.fromkeys(_source(f) for f in (law.scalar_mu, law.scalar_dmu)):
+        digest.update(text)
+    return digest.hexdigest()
+
+
+def _source(function) -> bytes:
+    try:
+        return Path(inspect.getsourcefile(function)).read_bytes()
+    except (TypeError, OSError):
+        pass
+    try:
+        return inspect.getsource(function).encode()
+    except (TypeError, OSError):
+        code = function.__code__
+        return code.co_code + repr((code.co_consts, code.co_names)).encode()
+
+
+__all__ = ["AdhesionLaw", "LawConfigError", "LAWS", "N_COEFFS", "KIND_EQ4", "KIND_POLACH", "Eq4Law", "PolachLaw",
+           "EQ4_DRY", "EQ4_WET", "EQ4_SETS", "POLACH_SETS", "ADHESION_NAMES", "eq4_mu", "eq4_dmu", "polach_mu",
+           "polach_dmu", "laws", "registered_laws", "law_of_kind", "law_mu", "law_dmu", "set_names", "make_law",
+           "register", "unregister", "on_change", "registry_stamp"]

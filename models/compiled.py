@@ -1,6 +1,14 @@
-"""The shared hot-path functions of ``electric.motor`` and ``models.adhesion``, compiled once with numba
-for the reference RK4 and the time-series assembly."""
+"""The shared hot-path functions of ``electric.motor``, ``models.contact`` and the adhesion laws, compiled
+once with numba for the reference RK4 and the time-series assembly.
+
+The laws' section is built from the registry (``models.adhesion.laws``): :func:`mu` is a chain
+``if kind == K0: law0 ... elif kind == K1: law1 ...`` of inlined functions, one link per law, so that a
+kernel with a compile-time ``kind`` compiles only that law, and one with a run-time ``kind`` (from the
+``ContactTables``) every law, each with the same floating-point operations as its Python form. The chain is
+rebuilt when a law is registered; a kernel compiled after that inlines the new one."""
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -8,8 +16,8 @@ from numba import njit
 from electric.jitable import foc_step, pwm_voltage, traction_step
 from electric.motor import park_didt, park_power, park_torque, supply_voltage
 
-from . import numba_cache
-from .adhesion import KIND_EQ4, eq4_mu, polach_mu
+from . import adhesion, numba_cache
+from .adhesion import N_COEFFS
 from .contact import creep_speed, running_resistance, wheel_law
 
 numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
@@ -18,8 +26,6 @@ didt = njit(cache=True)(park_didt)
 torque = njit(cache=True)(park_torque)
 power = njit(cache=True)(park_power)
 supply = njit(cache=True)(supply_voltage)
-eq4 = njit(cache=True, inline="always")(eq4_mu)
-polach = njit(cache=True, inline="always")(polach_mu)
 law_at = njit(cache=True)(wheel_law)
 speed_reg = njit(cache=True)(creep_speed)
 resistance = njit(cache=True)(running_resistance)
@@ -28,21 +34,58 @@ traction = njit(cache=True)(traction_step)
 pwm = njit(cache=True)(pwm_voltage)
 
 
+# -- the adhesion laws ---------------------------------------------------------------------------
+def _chain(links):
+    """μ(kind, s, w, c) dispatching over ``links`` ((kind, compiled μ(s, w, c)), ...): one inlined function
+    per link, NaN for a kind none of them has (a law registered after the calling kernel was compiled)."""
+    if not links:
+        @njit(inline="always")
+        def unknown_kind(kind, s, w, c):
+            return math.nan
+        return unknown_kind
+    (link_kind, law_mu), rest = links[0], _chain(links[1:])
+
+    @njit(inline="always")
+    def link(kind, s, w, c):
+        if kind == link_kind:
+            return law_mu(s, w, c)
+        return rest(kind, s, w, c)
+    return link
+
+
+def _row(n):
+    """``row(k, i)``: the first ``n`` entries of row ``i`` of the 2-d table ``k`` as a tuple of floats,
+    read entry by entry (no array view, and so no reference counting, per call)."""
+    if n == 0:
+        @njit(inline="always")
+        def empty(k, i):
+            return ()
+        return empty
+    head, last = _row(n - 1), n - 1
+
+    @njit(inline="always")
+    def row(k, i):
+        return head(k, i) + (k[i, last],)
+    return row
+
+
+def _build_dispatch():
+    """(Re)build the compiled dispatch over the registry's laws (called again on every change)."""
+    global _law_mu
+    _law_mu = _chain(tuple((law.kind, njit(inline="always")(law.scalar_mu)) for law in adhesion.laws()))
+
+
+_law_mu = None
+_build_dispatch()
+adhesion.on_change(_build_dispatch)
+coefficient_row = _row(N_COEFFS)
+
+
 @njit(cache=True, inline="always")  # inlined: a compile-time ``kind`` leaves one law in the code
 def mu(kind, s, w, c):
-    """μ(s, w) of the law ``kind`` (``models.adhesion.law_mu``, compiled)."""
-    if kind == KIND_EQ4:
-        return eq4(s, c)
-    return polach(s, w, c)
-
-
-@njit(cache=True)
-def mu_vector(kind, s, w, c):
-    """μ of the law ``kind`` over arrays of creep ``s`` and slip velocity ``w`` (compiled)."""
-    out = np.empty(s.shape[0])
-    for i in range(s.shape[0]):
-        out[i] = mu(kind, s[i], w[i], c)
-    return out
+    """μ(s, w) of the law ``kind`` with coefficients ``c`` (``models.adhesion.law_mu``, compiled; from
+    Python, call that one: this one's own compiled form knows the laws registered when it was compiled)."""
+    return _law_mu(kind, s, w, c)
 
 
 @njit(cache=True, inline="always")
@@ -59,9 +102,8 @@ def wheel_creep_torque(law, r, N, omega_wheel, V, ct):
     ``V`` (``models.contact``; ``ct`` a ``ContactTables``)."""
     V_reg = speed_reg(V, ct.v_min)
     w = r * omega_wheel - V
-    k = ct.coeffs
     # the law's coefficients as a tuple: no array view (and its reference counting) per call
-    c = (k[law, 0], k[law, 1], k[law, 2], k[law, 3], k[law, 4], k[law, 5])
+    c = coefficient_row(ct.coeffs, law)
     return r * N * mu_reg(ct.kinds[law], w / V_reg, w, c, ct.s_reg, V_reg)
 
 
@@ -75,10 +117,14 @@ def law_creep_torque(kind, c, r, N, omega_wheel, V, s_reg, v_min):
     return r * N * mu_reg(kind, w / V_reg, w, c, s_reg, V_reg)
 
 
-@njit(cache=True)
-def creep_torque_vector(side, omega_wheel, V, x, ct):
-    """The instantaneous creep torque r·μ·N [Nm] of wheel ``side`` (0 left, 1 right) over arrays of its
-    speed, the vehicle speed and position."""
+def _mu_vector(kind, s, w, c):
+    out = np.empty(s.shape[0])
+    for i in range(s.shape[0]):
+        out[i] = mu(kind, s[i], w[i], c)
+    return out
+
+
+def _creep_torque_vector(side, omega_wheel, V, x, ct):
     out = np.empty(omega_wheel.shape[0])
     for i in range(omega_wheel.shape[0]):
         if side == 0:
@@ -88,3 +134,29 @@ def creep_torque_vector(side, omega_wheel, V, x, ct):
             law = law_at(x[i], ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
             out[i] = wheel_creep_torque(law, ct.r_r, ct.N_r, omega_wheel[i], V[i], ct)
     return out
+
+
+_VECTORS = {}  # registry_stamp() -> the compiled (mu_vector, creep_torque_vector) of that registry
+
+
+def _vectors():
+    """The compiled array functions for the registry as it is now: with the package's laws alone they use
+    numba's disk cache (keyed by the package's files); with a law registered at run time they compile
+    without it (its code is not among those files)."""
+    stamp = adhesion.registry_stamp()
+    kernels = _VECTORS.get(stamp)
+    if kernels is None:
+        cache = not adhesion.registered_laws()
+        kernels = _VECTORS[stamp] = (njit(cache=cache)(_mu_vector), njit(cache=cache)(_creep_torque_vector))
+    return kernels
+
+
+def mu_vector(kind, s, w, c):
+    """μ of the law ``kind`` over arrays of creep ``s`` and slip velocity ``w`` (compiled)."""
+    return _vectors()[0](kind, s, w, c)
+
+
+def creep_torque_vector(side, omega_wheel, V, x, ct):
+    """The instantaneous creep torque r·μ·N [Nm] of wheel ``side`` (0 left, 1 right) over arrays of its
+    speed, the vehicle speed and position (compiled)."""
+    return _vectors()[1](side, omega_wheel, V, x, ct)

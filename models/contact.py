@@ -23,14 +23,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .adhesion import KIND_EQ4, eq4_mu, polach_mu
-
-
-def law_value(kind, s, w, c):
-    """μ(s, w) of the law ``kind`` with coefficients ``c`` (as ``models.adhesion.law_mu``)."""
-    if kind == KIND_EQ4:
-        return eq4_mu(s, c)
-    return polach_mu(s, w, c)
+from .adhesion import N_COEFFS
+from .adhesion import law_mu as law_value  # μ(s, w) of the law ``kind`` with coefficients ``c``
 
 
 def regularized_mu(kind, s, w, c, s_reg, V_reg):
@@ -72,8 +66,9 @@ def running_resistance(V, a, b, c, v_min):
 class ContactTables(NamedTuple):
     """One parameter set's contact as the compiled kernel takes it (every law in one table)."""
 
-    kinds: np.ndarray       # (n_laws,) int64: KIND_EQ4 or KIND_POLACH
-    coeffs: np.ndarray      # (n_laws, 6) float64: each law's coefficients (Polach's hold its wheel's load)
+    kinds: np.ndarray       # (n_laws,) int64: each law's kind (models.adhesion)
+    coeffs: np.ndarray      # (n_laws, N_COEFFS) float64: each law's coefficients, zero-padded (Polach's hold
+                            # its wheel's load)
     law_l: int              # index of the left wheel's own law
     law_r: int
     seg_start: np.ndarray   # (n_patches,) float64 [m]
@@ -115,7 +110,7 @@ def contact_scalars(ct: ContactTables) -> ContactScalars:
 
 
 def law_coefficients(ct: ContactTables, law: int) -> tuple:
-    """Law ``law``'s six coefficients as a tuple of floats (the row of ``ct.coeffs``)."""
+    """Law ``law``'s ``N_COEFFS`` coefficients (zero-padded) as a tuple of floats (the row of ``ct.coeffs``)."""
     return tuple(float(v) for v in ct.coeffs[law])
 
 
@@ -161,7 +156,7 @@ def contact_tables(params) -> ContactTables:
     wl = WheelLaws(params)
     n = len(wl.laws)
     kinds = np.array([law.kind for law in wl.laws], dtype=np.int64)
-    coeffs = np.zeros((n, 6))
+    coeffs = np.zeros((n, N_COEFFS))
     for i, law in enumerate(wl.laws):
         c = law.coefficients
         coeffs[i, :len(c)] = c

@@ -9,7 +9,6 @@ named symbolic reals set before each step), then the force function itself, symb
 vehicle of translational mass with its running resistance, for ``add_drive(vehicle_node=)``."""
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +18,6 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, NodeGenericODE2, ObjectConnectorCoordinateSpringDamper,
                                   ObjectGenericODE2, ObjectMass1D)
 
-from ..adhesion import KIND_EQ4
 from ..contact import WheelLaws, contact_tables, creep_speed, regularized_mu
 from .controller import add_prestep
 from .items import _item_names, rail_ground
@@ -228,21 +226,9 @@ def _python_contact_force(rows, ct, laws, N, on, V0):
 
 
 def symbolic_mu(law, s, w):
-    """μ(s, w) of ``law`` as an Exudyn symbolic expression of the symbolic reals ``s`` and ``w``; the
-    same formulas as ``models.adhesion.eq4_mu`` / ``polach_mu`` (tests/test_exudyn.py checks them
-    against each other)."""
-    x = esym.abs(s)
-    c = law.coefficients
-    if law.kind == KIND_EQ4:
-        a, b_c, d, e, f = c
-        mu = 0.3 * (a + esym.exp(-x) + 0.5 * esym.tanh(b_c * x) + d * esym.atan(e * x) + esym.exp(f * x))
-    else:
-        mu0, A, B, kA, kS, stiffness = c
-        mu_w = mu0 * ((1.0 - A) * esym.exp(-B * esym.abs(w)) + A)
-        eps = stiffness * x / mu_w
-        ka_eps = kA * eps
-        mu = (2.0 / math.pi) * mu_w * (ka_eps / (1.0 + ka_eps * ka_eps) + esym.atan(kS * eps))
-    return esym.IfThenElse(s < 0.0, -mu, mu)
+    """μ(s, w) of ``law`` as an Exudyn symbolic expression of the symbolic reals ``s`` and ``w``: the law's
+    own symbolic form (``models.laws``; tests/test_exudyn.py checks it against the law's scalar code)."""
+    return law.symbolic_mu(s, w)
 
 
 def _symbolic_wheel_mu(laws, side, x, s, w, s_r, V_reg):
@@ -251,7 +237,7 @@ def _symbolic_wheel_mu(laws, side, x, s, w, s_r, V_reg):
     def reg(law):
         mu = symbolic_mu(law, s, w)
         if s_r > 0.0:
-            mu_r = symbolic_mu(law, s_r + 0.0 * s, s_r * V_reg + 0.0 * s) if law.kind != KIND_EQ4 \
+            mu_r = symbolic_mu(law, s_r + 0.0 * s, s_r * V_reg + 0.0 * s) if law.USES_SLIP_VELOCITY \
                 else law.mu(s_r, 0.0)
             mu = esym.IfThenElse(esym.abs(s) < s_r, mu_r * (s / s_r), mu)
         return mu
