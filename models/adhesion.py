@@ -28,10 +28,7 @@ from pathlib import Path
 
 from .laws.base import AdhesionLaw, LawConfigError, finite_numbers, unknown_name
 from .laws.eq4 import EQ4_DRY, EQ4_WET, Eq4Law
-from .laws.eq4 import dmu_ds as eq4_dmu
 from .laws.polach import POLACH_SETS, PolachLaw
-from .laws.polach import dmu as polach_dmu
-from .laws.polach import mu as polach_mu
 
 #: The package's laws, one line each; a law's ``kind`` is its index here.
 LAWS = (
@@ -59,9 +56,19 @@ _listeners = []
 _stamp = None
 
 
+# the formulas under their earlier names
+polach_mu = PolachLaw.scalar_mu
+polach_dmu = PolachLaw.scalar_dmu
+
+
 def eq4_mu(s, c):
-    """μ(s) of Eq. (4) with ``c = (a, b_c, d, e, f)`` (``models.laws.eq4.mu``)."""
+    """μ(s) of Eq. (4) with ``c = (a, b_c, d, e, f)`` (``Eq4Law.scalar_mu``)."""
     return Eq4Law.scalar_mu(s, 0.0, c)
+
+
+def eq4_dmu(s, c):
+    """dμ/ds of Eq. (4) (``Eq4Law.scalar_dmu``)."""
+    return Eq4Law.scalar_dmu(s, 0.0, c)[0]
 
 
 def laws() -> tuple:

@@ -83,3 +83,45 @@ def test_polach_falls_with_slip_velocity():
     """The falling branch comes from μ(w): at the same creep a higher slip velocity gives less force."""
     law = _polach_dry()
     assert law.mu(0.2, 2.0) < law.mu(0.2, 0.5)
+
+
+# -- the registry ------------------------------------------------------------------------------------
+from models import adhesion  # noqa: E402
+
+
+def test_the_table_width_is_the_widest_law_of_the_package():
+    assert adhesion.N_COEFFS == max(law.N_COEFFS for law in adhesion.LAWS) == 6
+    assert [law.kind for law in adhesion.LAWS] == list(range(len(adhesion.LAWS)))
+    for name in adhesion.set_names():
+        law = adhesion.make_law(name, 47357.5)
+        assert len(law.coefficients) == law.N_COEFFS <= adhesion.N_COEFFS
+
+
+@pytest.mark.parametrize("name", adhesion.ADHESION_NAMES)
+@pytest.mark.parametrize("s", [0.003, 0.05, 0.3, -0.2])
+def test_every_law_of_the_registry_is_odd_and_its_derivatives_are_its_slopes(name, s):
+    law = adhesion.make_law(name, 47357.5)
+    w, h = 5.78 * s, 1e-7
+    assert law.mu(-s, -w) == -law.mu(s, w)
+    mu_s, mu_w = law.dmu(s, w)
+    assert mu_s == pytest.approx((law.mu(s + h, w) - law.mu(s - h, w)) / (2 * h), rel=1e-5, abs=1e-7)
+    assert mu_w == pytest.approx((law.mu(s, w + h) - law.mu(s, w - h)) / (2 * h), rel=1e-5, abs=1e-7)
+    if not law.USES_SLIP_VELOCITY:
+        assert mu_w == 0.0 and law.mu(s, 0.0) == law.mu(s, 3.0)
+
+
+def test_a_compile_time_kind_compiles_only_its_law():
+    """The specialised kernels pass the law's kind as a constant: the dispatch chain folds to that law
+    (Eq. 4 alone calls tanh, Polach's law alone does not)."""
+    from numba import njit
+
+    from models.compiled import mu
+
+    def only(kind):
+        @njit
+        def f(s, w, c):
+            return mu(kind, s, w, c)
+        f(0.1, 0.5, (0.1, 0.2, 0.3, 0.4, 0.5, 0.6))
+        return f.inspect_llvm(f.signatures[0])
+    assert "tanh" in only(adhesion.KIND_EQ4)
+    assert "tanh" not in only(adhesion.KIND_POLACH) and "atan" in only(adhesion.KIND_POLACH)

@@ -1,6 +1,6 @@
 """The kernels' disk cache follows every source file they are compiled from (models/numba_cache.py).
 
-numba on its own stamps a cached function with its defining file only: an edit to a law in models/adhesion.py
+numba on its own stamps a cached function with its defining file only: an edit to a law in models/laws/
 left models/compiled.py's cached ``mu`` running the old law. The second test edits a copy of the package and
 fails on that behaviour."""
 import os
@@ -27,14 +27,15 @@ def test_the_kernels_sources_are_the_files_their_compiled_code_comes_from():
     files = _rel(numba_cache.source_files((ROOT / "models" / "kernels.py").resolve()))
     # what the RK4 kernels compile, read from their code by hand: the laws, the contact, the motor, the FOC,
     # the compiled wrappers, the state limits of the divergence check
-    needed = {"models/kernels.py", "models/compiled.py", "models/adhesion.py", "models/contact.py",
-              "models/results.py", "electric/motor.py", *FOC_ROOMS}
+    needed = {"models/kernels.py", "models/compiled.py", "models/adhesion.py", "models/laws/eq4.py",
+              "models/laws/polach.py", "models/contact.py", "models/results.py", "electric/motor.py", *FOC_ROOMS}
     assert needed <= files
     # the studies and the command line feed no compiled code: editing them must not recompile the kernels
     assert not {"models/cli.py", "models/reference.py", "models/analysis/sweep.py"} & files
     compiled = _rel(numba_cache.source_files((ROOT / "models" / "compiled.py").resolve()))
-    assert compiled == {"models/compiled.py", "models/numba_cache.py", "models/adhesion.py", "models/contact.py",
-                        "electric/motor.py", *FOC_ROOMS}
+    assert compiled == {"models/compiled.py", "models/numba_cache.py", "models/adhesion.py", "models/laws/base.py",
+                        "models/laws/eq4.py", "models/laws/polach.py", "models/contact.py", "electric/motor.py",
+                        *FOC_ROOMS}
 
 
 def test_the_import_lines_are_read_as_python_reads_them(tmp_path, monkeypatch):
@@ -87,10 +88,10 @@ def test_editing_a_law_recompiles_the_function_that_inlines_it(tmp_path):
     env_debug = dict(env, NUMBA_DEBUG_CACHE="1")
     again = _run(copy, code, env_debug)
     assert "data loaded" in again  # unchanged sources: the cached machine code is used
-    adhesion = copy / "models" / "adhesion.py"
+    adhesion = copy / "models" / "laws" / "eq4.py"
     text = adhesion.read_text()
-    assert text.count("    mu = 0.3 * (") == 1
-    adhesion.write_text(text.replace("    mu = 0.3 * (", "    mu = 0.6 * ("))
+    assert text.count("mu = 0.3 * (c[0]") == 1
+    adhesion.write_text(text.replace("mu = 0.3 * (c[0]", "mu = 0.6 * (c[0]"))
     edited = _run(copy, code, env_debug)
     assert "data loaded" not in edited
     assert abs(_value(edited) - 2.0 * first) < 1e-15

@@ -16,7 +16,8 @@ e          –     0.7     1.0     paper, Table 1
 f          –     −7.0    −0.5    paper, Table 1
 =========  ====  ======  ======  =====================================================
 
-Config: ``track.adhesion = "dry"`` or ``"wet"``, or an inline table ``{a, b_c, d, e, f}`` (all five).
+Config: ``track.adhesion = "dry"`` or ``"wet"``, or an inline table ``{a, b_c, d, e, f}`` (all five, any
+finite numbers).
 """
 from __future__ import annotations
 
@@ -24,41 +25,6 @@ import math
 from dataclasses import dataclass
 
 from .base import AdhesionLaw
-
-
-def mu(s, w, c):
-    """μ(s) of Eq. (4) with ``c = (a, b_c, d, e, f)``; ``w`` is not used."""
-    if s < 0.0:
-        x = -s
-        sign = -1.0
-    else:
-        x = s
-        sign = 1.0
-    mu = 0.3 * (c[0] + math.exp(-x) + 0.5 * math.tanh(c[1] * x) + c[2] * math.atan(c[3] * x)
-                + math.exp(c[4] * x))
-    return sign * mu
-
-
-def dmu_ds(s, c):
-    """dμ/ds of Eq. (4) (even in s); for s = 0 the right-hand derivative."""
-    x = -s if s < 0.0 else s
-    sech = 1.0 / math.cosh(c[1] * x)
-    ex = c[3] * x
-    return 0.3 * (-math.exp(-x) + 0.5 * c[1] * sech * sech + c[2] * c[3] / (1.0 + ex * ex) + c[4] * math.exp(c[4] * x))
-
-
-def dmu(s, w, c):
-    """(∂μ/∂s, ∂μ/∂w) of Eq. (4): the law does not depend on w."""
-    return dmu_ds(s, c), 0.0
-
-
-def symbolic(s, w, c):
-    """μ of Eq. (4) as an ``exudyn.symbolic`` expression of the symbolic real ``s``."""
-    from exudyn import symbolic as esym
-    x = esym.abs(s)
-    a, b_c, d, e, f = c[:5]
-    mu = 0.3 * (a + esym.exp(-x) + 0.5 * esym.tanh(b_c * x) + d * esym.atan(e * x) + esym.exp(f * x))
-    return esym.IfThenElse(s < 0.0, -mu, mu)
 
 
 @dataclass(frozen=True)
@@ -78,9 +44,33 @@ class Eq4Law(AdhesionLaw):
     USES_SLIP_VELOCITY = False
     TABLE_KEYS = ("a", "b_c", "d", "e", "f")
     TABLE_LABEL = "Eq. 4"
-    scalar_mu = staticmethod(mu)
-    scalar_dmu = staticmethod(dmu)
-    symbolic = staticmethod(symbolic)
+
+    @staticmethod
+    def scalar_mu(s, w, c):
+        """μ(s) of Eq. (4) with ``c = (a, b_c, d, e, f)``; ``w`` is not used."""
+        x = -s if s < 0.0 else s  # written for s ≥ 0 and mirrored: odd in s
+        sign = -1.0 if s < 0.0 else 1.0
+        mu = 0.3 * (c[0] + math.exp(-x) + 0.5 * math.tanh(c[1] * x) + c[2] * math.atan(c[3] * x)
+                    + math.exp(c[4] * x))
+        return sign * mu
+
+    @staticmethod
+    def scalar_dmu(s, w, c):
+        """(dμ/ds, 0): dμ/ds even in s, for s = 0 the right-hand derivative; the law does not depend on w."""
+        x = -s if s < 0.0 else s
+        sech = 1.0 / math.cosh(c[1] * x)
+        ex = c[3] * x
+        return 0.3 * (-math.exp(-x) + 0.5 * c[1] * sech * sech + c[2] * c[3] / (1.0 + ex * ex)
+                      + c[4] * math.exp(c[4] * x)), 0.0
+
+    @staticmethod
+    def symbolic(s, w, c):
+        """μ of Eq. (4) as an ``exudyn.symbolic`` expression of the symbolic real ``s``."""
+        from exudyn import symbolic as esym
+        x = esym.abs(s)
+        a, b_c, d, e, f = c[:5]
+        mu = 0.3 * (a + esym.exp(-x) + 0.5 * esym.tanh(b_c * x) + d * esym.atan(e * x) + esym.exp(f * x))
+        return esym.IfThenElse(s < 0.0, -mu, mu)
 
     @property
     def coefficients(self) -> tuple:

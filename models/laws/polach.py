@@ -8,21 +8,25 @@ only, as a traction coefficient F/Q, odd in s:
 
 It depends on the slip velocity w = r·ω − V [m/s] as well as on the creep s.
 
-==========  ======  =========  =========  ======================================================================
-parameter   unit    dry        wet        source
-==========  ======  =========  =========  ======================================================================
-mu0         –       0.55       0.30       maximum friction coefficient at zero slip velocity (Polach 2005, Table 2)
-A           –       0.40       0.40       ratio μ∞/μ0 of friction at infinite to zero slip velocity (Polach 2005)
-B           s/m     0.60       0.20       exponential rate of friction decrease with slip velocity (Polach 2005)
-kA          –       1.00       0.30       reduction factor in the area of adhesion (Polach 2005)
-kS          –       0.40       0.10       reduction factor in the area of slip, kS ≤ kA ≤ 1 (Polach 2005)
-Q           N       the wheel's normal load (``models.parameters``, Eq. 2)
-a, b        m       0.006, 0.005 (both sets): contact ellipse semi-axes, longitudinal and lateral (assumed:
-                    Hertz contact of a ≈ 0.46 m wheel under ≈ 47 kN; see MODEL-NOTES)
-G           Pa      8.0e10 (both sets): shear modulus of wheel and rail steel
-c11         –       4.12 (both sets): Kalker's longitudinal creepage coefficient (a/b ≈ 1.2, ν = 0.28;
-                    Kalker 1967 tables)
-==========  ======  ====================================================================================
+==========  ======  =====  =====  ==================================================================
+parameter   unit    dry    wet    description and source
+==========  ======  =====  =====  ==================================================================
+mu0         –       0.55   0.30   maximum friction coefficient at zero slip velocity (Polach 2005,
+                                  Table 2)
+A           –       0.40   0.40   ratio μ∞/μ0 of friction at infinite to zero slip velocity (Polach
+                                  2005, Table 2)
+B           s/m     0.60   0.20   exponential rate of friction decrease with slip velocity (Polach
+                                  2005, Table 2)
+kA          –       1.00   0.30   reduction factor in the area of adhesion (Polach 2005, Table 2)
+kS          –       0.40   0.10   reduction factor in the area of slip, kS ≤ kA ≤ 1 (Polach 2005,
+                                  Table 2)
+Q           N       –      –      wheel normal load, the wheelset's (Eq. 2, ``models.parameters``)
+a, b        m       0.006, 0.005  contact ellipse semi-axes, longitudinal and lateral (assumed: Hertz
+                                  contact of a ≈ 0.46 m wheel under ≈ 47 kN; see MODEL-NOTES)
+G           Pa      8.0e10        shear modulus of wheel and rail steel (assumed, steel)
+c11         –       4.12          Kalker's longitudinal creepage coefficient (a/b ≈ 1.2, ν = 0.28;
+                                  Kalker 1967 tables)
+==========  ======  ============  ==================================================================
 
 The dry and wet sets are the ones Polach (2005, Table 2) fitted to measured locomotive creep curves; as the
 original could not be consulted here, they are quoted from the literature that reproduces that table.
@@ -36,51 +40,6 @@ import math
 from dataclasses import dataclass
 
 from .base import AdhesionLaw, LawConfigError
-
-
-def mu(s, w, c):
-    """F/Q of Polach's law with ``c = (mu0, A, B, kA, kS, stiffness)``, ``stiffness = (2/3)·C·π·a²·b / Q``
-    precomputed by :class:`PolachLaw` (dimensionless)."""
-    if s < 0.0:
-        x = -s
-        sign = -1.0
-    else:
-        x = s
-        sign = 1.0
-    mu_w = c[0] * ((1.0 - c[1]) * math.exp(-c[2] * abs(w)) + c[1])
-    eps = c[5] * x / mu_w
-    ka_eps = c[3] * eps
-    return sign * (2.0 * mu_w / math.pi) * (ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(c[4] * eps))
-
-
-def dmu(s, w, c):
-    """(∂μ/∂s, ∂μ/∂w) of Polach's law; both even in (s, w)."""
-    x = -s if s < 0.0 else s
-    aw = abs(w)
-    mu0, A, B, kA, kS, stiffness = c[0], c[1], c[2], c[3], c[4], c[5]
-    e = math.exp(-B * aw)
-    mu_w = mu0 * ((1.0 - A) * e + A)
-    eps = stiffness * x / mu_w
-    ka_eps = kA * eps
-    ks_eps = kS * eps
-    F = ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(ks_eps)
-    dF = kA * (1.0 - ka_eps * ka_eps) / (1.0 + ka_eps * ka_eps) ** 2 + kS / (1.0 + ks_eps * ks_eps)
-    dmu_ds = (2.0 / math.pi) * dF * stiffness
-    dmu_w_daw = -mu0 * (1.0 - A) * B * e
-    dmu_dw = (2.0 / math.pi) * (F - eps * dF) * dmu_w_daw
-    return dmu_ds, dmu_dw
-
-
-def symbolic(s, w, c):
-    """F/Q of Polach's law as an ``exudyn.symbolic`` expression of the symbolic reals ``s`` and ``w``."""
-    from exudyn import symbolic as esym
-    x = esym.abs(s)
-    mu0, A, B, kA, kS, stiffness = c[:6]
-    mu_w = mu0 * ((1.0 - A) * esym.exp(-B * esym.abs(w)) + A)
-    eps = stiffness * x / mu_w
-    ka_eps = kA * eps
-    mu = (2.0 / math.pi) * mu_w * (ka_eps / (1.0 + ka_eps * ka_eps) + esym.atan(kS * eps))
-    return esym.IfThenElse(s < 0.0, -mu, mu)
 
 
 @dataclass(frozen=True)
@@ -106,9 +65,47 @@ class PolachLaw(AdhesionLaw):
     TABLE_KEYS = ("mu0", "A", "B", "kA", "kS")
     TABLE_OPTIONAL = ("a", "b", "G", "c11")
     TABLE_LABEL = "Polach"
-    scalar_mu = staticmethod(mu)
-    scalar_dmu = staticmethod(dmu)
-    symbolic = staticmethod(symbolic)
+
+    @staticmethod
+    def scalar_mu(s, w, c):
+        """F/Q of Polach's law with ``c = (mu0, A, B, kA, kS, stiffness)``, ``stiffness = (2/3)·C·π·a²·b / Q``
+        precomputed by :class:`PolachLaw` (dimensionless)."""
+        x = -s if s < 0.0 else s  # written for s ≥ 0 and mirrored: odd in s
+        sign = -1.0 if s < 0.0 else 1.0
+        mu_w = c[0] * ((1.0 - c[1]) * math.exp(-c[2] * abs(w)) + c[1])
+        eps = c[5] * x / mu_w
+        ka_eps = c[3] * eps
+        return sign * (2.0 * mu_w / math.pi) * (ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(c[4] * eps))
+
+    @staticmethod
+    def scalar_dmu(s, w, c):
+        """(∂μ/∂s, ∂μ/∂w) of Polach's law; both even in (s, w)."""
+        x = -s if s < 0.0 else s
+        aw = abs(w)
+        mu0, A, B, kA, kS, stiffness = c[0], c[1], c[2], c[3], c[4], c[5]
+        e = math.exp(-B * aw)
+        mu_w = mu0 * ((1.0 - A) * e + A)
+        eps = stiffness * x / mu_w
+        ka_eps = kA * eps
+        ks_eps = kS * eps
+        F = ka_eps / (1.0 + ka_eps * ka_eps) + math.atan(ks_eps)
+        dF = kA * (1.0 - ka_eps * ka_eps) / (1.0 + ka_eps * ka_eps) ** 2 + kS / (1.0 + ks_eps * ks_eps)
+        dmu_ds = (2.0 / math.pi) * dF * stiffness
+        dmu_w_daw = -mu0 * (1.0 - A) * B * e
+        dmu_dw = (2.0 / math.pi) * (F - eps * dF) * dmu_w_daw
+        return dmu_ds, dmu_dw
+
+    @staticmethod
+    def symbolic(s, w, c):
+        """F/Q of Polach's law as an ``exudyn.symbolic`` expression of the symbolic reals ``s`` and ``w``."""
+        from exudyn import symbolic as esym
+        x = esym.abs(s)
+        mu0, A, B, kA, kS, stiffness = c[:6]
+        mu_w = mu0 * ((1.0 - A) * esym.exp(-B * esym.abs(w)) + A)
+        eps = stiffness * x / mu_w
+        ka_eps = kA * eps
+        mu = (2.0 / math.pi) * mu_w * (ka_eps / (1.0 + ka_eps * ka_eps) + esym.atan(kS * eps))
+        return esym.IfThenElse(s < 0.0, -mu, mu)
 
     @property
     def shear_stiffness(self) -> float:
