@@ -152,7 +152,9 @@ def _vectors():
 
 
 def mu_vector(kind, s, w, c):
-    """μ of the law ``kind`` over arrays of creep ``s`` and slip velocity ``w`` (compiled)."""
+    """μ of the law ``kind`` with coefficients ``c`` over arrays of creep ``s`` and slip velocity ``w``
+    (compiled; ``c`` zero-padded to the tables' width, as every law's code is typed with it)."""
+    c = tuple(float(v) for v in c) + (0.0,) * (N_COEFFS - len(c))
     return _vectors()[0](kind, s, w, c)
 
 
