@@ -322,9 +322,28 @@ def _fmt(x, spec=".4g"):
 
 
 def write_report(out_dir: Path, params, solver, rows, table, claim_list, failures, wall, extra_sections=()):
+    """``report.md``: the assumptions, the claims, Table 3, the variants and the figures, section by section."""
+    lines = _assumptions_section(params, solver, wall)
+    if failures:
+        lines += ["## Failed variants", ""]
+        lines += [f"- **{name}**: {err.splitlines()[0]}" for name, err in failures]
+        lines += [""]
+    lines += ["## The paper's claims", "", "| claim | reproduced | evidence |", "|---|---|---|"]
+    for claim, ok, evidence in claim_list:
+        lines.append(f"| {claim} | {'yes' if ok else '**no**'} | {evidence} |")
+    lines += _table3_section(table)
+    lines += _base_case_note(params, rows)
+    lines += _variants_section(rows)
+    lines += list(_FIGURES_SECTION)
+    for section in extra_sections:
+        lines += list(section) + [""]
+    (out_dir / "report.md").write_text("\n".join(lines), encoding="utf-8")
+
+
+def _assumptions_section(params, solver, wall):
     sim, tr, w, ini = params.simulation, params.track, params.wheelset, params.initial
     adhesion = tr.adhesion if isinstance(tr.adhesion, str) else json.dumps(tr.adhesion)
-    lines = [
+    return [
         "# Reproduction of the paper's numerical study",
         "",
         "Produced by `wheelset-drive paper`. Paper: *An analysis of the self-excited torsional vibrations of the "
@@ -349,14 +368,10 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
         f"Wall time of the whole study: {wall:.1f} s.",
         "",
     ]
-    if failures:
-        lines += ["## Failed variants", ""]
-        lines += [f"- **{name}**: {err.splitlines()[0]}" for name, err in failures]
-        lines += [""]
-    lines += ["## The paper's claims", "", "| claim | reproduced | evidence |", "|---|---|---|"]
-    for claim, ok, evidence in claim_list:
-        lines.append(f"| {claim} | {'yes' if ok else '**no**'} | {evidence} |")
-    lines += [
+
+
+def _table3_section(table):
+    lines = [
         "",
         "## Table 3",
         "",
@@ -371,6 +386,11 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
         lines.append(f"| {r['row']} | {r['value']:g} {unit} | {r['paper_kWs']:.2f} | {_fmt(r['model_E_el_kWs'], '.2f')} | "
                      f"{_fmt(r['model_P_el_kW'], '.1f')} | {_fmt(100 * r['relative_difference'], '+.1f')} % |")
     lines += ["", f"RMS of the relative differences: {100 * table3_residual(table):.1f} %.", ""]
+    return lines
+
+
+def _base_case_note(params, rows):
+    sim, ini = params.simulation, params.initial
     try:
         from ..steady_state import operating_point
         op = operating_point(params.replace(drivetrain=dict(k2=BASE_K, k3=BASE_K, c2=BASE_C, c3=BASE_C)), scan=False)
@@ -383,13 +403,16 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
                 note += (": with zero initial currents the motor is switched on to the line at t = 0, and the "
                          "direct-on-line transient (resistive losses, magnetising) dominates the difference")
             note += "."
-        lines += [note, ""]
+        return [note, ""]
     except Exception as exc:  # the note is optional; the table stands
-        lines += [f"(No operating point for the comparison: {exc})", ""]
-    lines += ["## Variants", "",
-              "| variant | twist amplitude [rad] | dominant frequency [Hz] | axle mode [Hz] | growth factor | "
-              "‖i_s‖ oscillation [A] at [Hz] | min creep | E_el [kWs] |",
-              "|---|---|---|---|---|---|---|---|"]
+        return [f"(No operating point for the comparison: {exc})", ""]
+
+
+def _variants_section(rows):
+    lines = ["## Variants", "",
+             "| variant | twist amplitude [rad] | dominant frequency [Hz] | axle mode [Hz] | growth factor | "
+             "‖i_s‖ oscillation [A] at [Hz] | min creep | E_el [kWs] |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['name']} | {_fmt(r['twist_amplitude_rad'])} | {_fmt(r['twist_frequency_Hz'], '.1f')} | "
                      f"{_fmt(r['axle_frequency_Hz'], '.1f')} | {_fmt(r['growth_factor'], '.3g')} | "
@@ -405,30 +428,32 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
                   "there (after a direct-on-line start the drive can swing through a large, slow creep oscillation, "
                   "and the symmetric drivetrain mode competes). Started at the operating point "
                   "(`--set initial.state=\"operating-point\"`), such a variant grows as its eigenvalue says.", ""]
-    lines += ["## Figures", "",
-              "![Fig. 3](fig3_adhesion.png)", "",
-              "Fig. 3: the traction coefficient μ(s) of Eq. (4) with Table 1's dry and wet sets, and Polach's law at "
-              "the run's speed; the dotted line is the nominal creep. Self-excitation needs the operating point on a "
-              "falling branch, where dμ/ds < 0 acts as negative damping.", "",
-              "![Fig. 4](fig4_damping.png)", "",
-              "Fig. 4, the damping row: (a) the twist over the study's run; (b) ‖i_s‖ after the start, where the "
-              "direct-on-line transient no longer hides the variants; (c, d) the Hann-windowed spectra of the twist "
-              "and of ‖i_s‖ over the second half, the spectra the claims read (the peak frequencies in the tables are "
-              "these, interpolated); (e) the α phase current on the last 30 ms; (f) the twist envelope of the "
-              "saturation runs, from the seed at the operating point to the limit cycle, on a log scale: its slope is "
-              "the growth rate, its plateau the saturated amplitude.", "",
-              "![Fig. 5](fig5_stiffness.png)", "",
-              "Fig. 5, the stiffness row, the same panels: the axle mode's frequency rises with √k2 (c), and (f) shows "
-              "how the saturated amplitude depends on the stiffness.", "",
-              "![Fig. 6](fig6_spectrogram.png)", "",
-              "Fig. 6: short-time spectra of the twist and of ‖i_s‖ for the base case from its operating point: the "
-              "axle line appears and grows, then saturates; where ‖i_s‖ shows no line at that frequency, the motor "
-              "does not feel the vibration (equal wheels).", "",
-              "Data: `table3.csv`, `variants.csv`, `fig4_damping.csv`, `fig5_stiffness.csv`, and each variant's "
-              "`variants/<name>/timeseries.csv` with its `summary.json` and `config.toml`.", ""]
-    for section in extra_sections:
-        lines += list(section) + [""]
-    (out_dir / "report.md").write_text("\n".join(lines), encoding="utf-8")
+    return lines
+
+
+#: The figures' section of the report: each figure and what its panels show.
+_FIGURES_SECTION = (
+    "## Figures", "",
+    "![Fig. 3](fig3_adhesion.png)", "",
+    "Fig. 3: the traction coefficient μ(s) of Eq. (4) with Table 1's dry and wet sets, and Polach's law at "
+    "the run's speed; the dotted line is the nominal creep. Self-excitation needs the operating point on a "
+    "falling branch, where dμ/ds < 0 acts as negative damping.", "",
+    "![Fig. 4](fig4_damping.png)", "",
+    "Fig. 4, the damping row: (a) the twist over the study's run; (b) ‖i_s‖ after the start, where the "
+    "direct-on-line transient no longer hides the variants; (c, d) the Hann-windowed spectra of the twist "
+    "and of ‖i_s‖ over the second half, the spectra the claims read (the peak frequencies in the tables are "
+    "these, interpolated); (e) the α phase current on the last 30 ms; (f) the twist envelope of the "
+    "saturation runs, from the seed at the operating point to the limit cycle, on a log scale: its slope is "
+    "the growth rate, its plateau the saturated amplitude.", "",
+    "![Fig. 5](fig5_stiffness.png)", "",
+    "Fig. 5, the stiffness row, the same panels: the axle mode's frequency rises with √k2 (c), and (f) shows "
+    "how the saturated amplitude depends on the stiffness.", "",
+    "![Fig. 6](fig6_spectrogram.png)", "",
+    "Fig. 6: short-time spectra of the twist and of ‖i_s‖ for the base case from its operating point: the "
+    "axle line appears and grows, then saturates; where ‖i_s‖ shows no line at that frequency, the motor "
+    "does not feel the vibration (equal wheels).", "",
+    "Data: `table3.csv`, `variants.csv`, `fig4_damping.csv`, `fig5_stiffness.csv`, and each variant's "
+    "`variants/<name>/timeseries.csv` with its `summary.json` and `config.toml`.", "")
 
 
 def write_csv(path, rows):
