@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import (SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, load_config, parse_override,
-                         read_input_file)
+from .parameters import (SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, layered, load_config,
+                         parse_override, read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
 
@@ -183,7 +183,10 @@ def _merge(base, over, where):
         if not isinstance(values, dict):
             raise ConfigError(f"{where}: {section} = {values!r}: give a table of section keys, e.g. "
                               f"track.adhesion = \"wet\"")
-        out.setdefault(section, {}).update(values)
+        below = out.get(section, {})
+        if not isinstance(below, dict):
+            raise ConfigError(f"{where}: the base config's {section} = {below!r} is not a table of section keys")
+        out[section] = layered(section, below, values)  # an axle's track.V replaces the base's s0, and back
     return out
 
 

@@ -65,6 +65,24 @@ def _max_rel(a, b, cols):
     return float(np.max(np.abs(a - b) / (np.max(np.abs(b), axis=0) + 1e-300)))
 
 
+def test_an_axle_may_give_its_speed_as_V_over_a_base_given_as_s0():
+    """The one layering rule of the speed (parameters.layered) holds for an [[axle]] table as for --set: an
+    axle's V replaces the base's s0 instead of being refused as "given together"; the vehicle's one initial
+    speed is then checked on its own, with its own message."""
+    base = tomllib.loads(BOBO.format(transfer="false", law="dry", wet="wet", L=0.0, t_end=0.1))
+    del base["track"]["V"]
+    base["track"]["s0"] = 0.1
+    base["axle"] = []
+    V0 = vehicle_from_dict(base).axles[0].V
+    base["axle"] = [{"index": 4, "track": {"V": V0}}]
+    v = vehicle_from_dict(base)
+    assert v.axles[0].track.s0 == 0.1 and v.axles[0].track.V is None
+    assert v.axles[3].track.V == V0 and v.axles[3].track.s0 is None
+    base["axle"] = [{"index": 4, "track": {"V": V0 + 1.0}}]
+    with pytest.raises(ConfigError, match="different vehicle speeds"):
+        vehicle_from_dict(base)
+
+
 # -- 1. names ---------------------------------------------------------------------------------------
 def test_two_drives_get_their_own_prefixed_names_and_share_one_rail_ground():
     p = loads_config("")
