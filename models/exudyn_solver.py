@@ -14,7 +14,7 @@ import exudyn as exu
 
 from .exudyn_drive import (add_drive, add_vehicle_mass, sensor_data, sensor_states, settings_for,
                            timeseries_from_sensors)
-from .exudyn_drive.motor import _Diverged
+from .exudyn_drive.motor import MotorStateDiverged
 from .results import Progress, SimulationResult, first_bad_row, run_steps
 
 # ----------------------------------------------------------------------------------------------
@@ -59,7 +59,7 @@ def solve_piece(mbs, ss, solver_type, step0, n, h):
     except exu.ExudynError as exc:
         cause = exc.__cause__
         return (f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
-                if isinstance(cause, _Diverged) else f"{type(exc).__name__}: {exc}")
+                if isinstance(cause, MotorStateDiverged) else f"{type(exc).__name__}: {exc}")
     return None
 
 

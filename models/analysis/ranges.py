@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..parameters import SECTIONS, ConfigError, _fields
+from ..parameters import SECTIONS, ConfigError, section_keys
 
 
 def resolve_name(name):
@@ -19,17 +19,17 @@ def resolve_name(name):
             near = difflib.get_close_matches(section, list(SECTIONS), n=1)
             raise ConfigError(f"--param {name!r}: unknown section {section!r}"
                               + (f"; did you mean {near[0]!r}?" if near else "") + f" Allowed: {', '.join(SECTIONS)}")
-        if key not in _fields(SECTIONS[section]):
-            near = difflib.get_close_matches(key, _fields(SECTIONS[section]), n=1)
+        if key not in section_keys(SECTIONS[section]):
+            near = difflib.get_close_matches(key, section_keys(SECTIONS[section]), n=1)
             raise ConfigError(f"--param {name!r}: unknown parameter {key!r} in [{section}]"
                               + (f"; did you mean {section}.{near[0]}?" if near else ""))
         return section, key
-    hits = [(s, name) for s, cls in SECTIONS.items() if name in _fields(cls)]
+    hits = [(s, name) for s, cls in SECTIONS.items() if name in section_keys(cls)]
     if len(hits) == 1:
         return hits[0]
     if len(hits) > 1:
         raise ConfigError(f"--param {name!r} is ambiguous: write one of " + ", ".join(f"{s}.{k}" for s, k in hits))
-    every = [k for cls in SECTIONS.values() for k in _fields(cls)]
+    every = [k for cls in SECTIONS.values() for k in section_keys(cls)]
     near = difflib.get_close_matches(name, every, n=1)
     raise ConfigError(f"--param {name!r}: no such parameter" + (f"; did you mean {near[0]!r}?" if near else ""))
 

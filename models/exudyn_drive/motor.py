@@ -24,7 +24,7 @@ MOTOR_FORMS = ("charges", "ode1")
 MOTOR_COORDINATES = ("i_s_alpha", "i_s_beta", "i_r_d", "i_r_q", "E_el")
 
 
-class _Diverged(Exception):
+class MotorStateDiverged(Exception):
     """A state left the physical range inside the Python motor function (``motor="ode1"``): Exudyn
     stops the solve, and ``models.exudyn_solver`` names the variable, the time and the value."""
 
@@ -110,9 +110,9 @@ def _add_motor(mbs, params, items, n_rotor, currents0):
         omega = get(n_rotor, velocity)
         ia, ib, ird, irq, _ = q
         if not -OMEGA_LIMIT < omega < OMEGA_LIMIT:  # also catches NaN
-            raise _Diverged("omega_motor", t, omega)
+            raise MotorStateDiverged("omega_motor", t, omega)
         if not ia * ia + ib * ib + ird * ird + irq * irq < CURRENT_LIMIT2:
-            raise _Diverged("motor currents (i_s_alpha, i_s_beta, i_r_d, i_r_q)", t, (ia, ib, ird, irq))
+            raise MotorStateDiverged("motor currents (i_s_alpha, i_s_beta, i_r_d, i_r_q)", t, (ia, ib, ird, irq))
         if ctrl is None:
             we_t = omega_e * t
             ua = u_amp * cos(we_t)

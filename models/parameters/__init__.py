@@ -41,7 +41,6 @@ from .sections import (G_ACCEL, INITIAL_CURRENTS, INITIAL_STATES, SECTIONS, SOLV
 from .tables import layered, section_keys
 from .validation import PATCH_KEYS, PATCH_WHEELS, S0_MAX, V_MAX
 
-_fields = section_keys  # the name models.analysis.ranges imports
 
 __all__ = [
     "DriveParameters", "ConfigError", "ConfigTypeError", "make_adhesion_law",
