@@ -510,9 +510,10 @@ def kernel(combo: Combination):
     states, under FOC then the held command. ``plant`` is the :class:`DrivePlant`, ``ctl`` the
     :class:`FocControl` or None. status 0 is success, else 1 + the index of the state that left the physical
     range. Nothing is allocated per step."""
-    made = _KERNELS.get(combo)
+    stamp = numba_cache.source_stamp()  # a law registered since makes another kernel
+    made = _KERNELS.get((combo, stamp))
     if made is None:
-        made = _KERNELS[combo] = _make_kernel(*combo, False, numba_cache.source_stamp())
+        made = _KERNELS[combo, stamp] = _make_kernel(*combo, False, stamp)
     return made
 
 
@@ -520,7 +521,8 @@ def vehicle_kernel():
     """The RK4 kernel of several drives on one vehicle: :func:`kernel`'s signature with a :class:`VehiclePlant`
     and a :class:`VehicleControl`; its output rows are :func:`_vehicle_row`'s, its status 1 + the index of the
     first state that is not finite."""
-    made = _KERNELS.get("vehicle")
+    stamp = numba_cache.source_stamp()
+    made = _KERNELS.get(("vehicle", stamp))
     if made is None:
-        made = _KERNELS["vehicle"] = _make_kernel(-1, -1, True, False, True, False, True, numba_cache.source_stamp())
+        made = _KERNELS["vehicle", stamp] = _make_kernel(-1, -1, True, False, True, False, True, stamp)
     return made

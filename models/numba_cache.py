@@ -45,10 +45,10 @@ def files_stamp() -> str:
 
 
 def source_stamp() -> str:
-    """The stamp a cached function's factory closes over: :func:`files_stamp`. (The adhesion-law registry's
-    identity, ``models.adhesion.registry_stamp()``, joins it here once the registry lands, so that a law a user
-    registers in their own file recompiles the kernels too.)"""
-    return files_stamp()
+    """The stamp a cached function's factory closes over: :func:`files_stamp` and the adhesion-law registry's
+    identity (``models.adhesion.registry_stamp``: a law a user registers from their own file changes it)."""
+    from .adhesion import registry_stamp  # adhesion imports the laws, which reach numba; this module stays light
+    return files_stamp() + "+" + registry_stamp()
 
 
 files_stamp()  # at import, next to the imports of the files it hashes

@@ -1,7 +1,7 @@
 """The disk cache of the package's compiled functions follows every source file they are compiled from
 (models/numba_cache.py).
 
-numba on its own stamps a cached function with its defining file only: an edit to a law in models/adhesion.py
+numba on its own stamps a cached function with its defining file only: an edit to a law in models/laws/
 left a cached function that inlines it running the old law. The behaviour tests edit a copy of the package
 and fail on that."""
 import math
@@ -16,12 +16,18 @@ from models import numba_cache
 ROOT = Path(__file__).resolve().parents[1]
 
 
+# the inverter-fed supply's rooms that compiled code is built from (electric.jitable registers their steps)
+FOC_ROOMS = ("electric/jitable.py", "electric/current_control.py", "electric/traction_control.py",
+             "electric/antislip.py", "electric/inverter.py", "electric/supply.py", "electric/sampled.py")
+
+
 def test_the_stamp_covers_the_files_compiled_code_comes_from_and_not_the_studies():
     files = {p.relative_to(numba_cache.ROOT).as_posix() for p in numba_cache.source_files()}
     # what the kernels compile, read from their code by hand: the laws, the contact, the motor, the FOC, the
     # compiled wrappers, the drivetrain, the state limits of the divergence check
-    needed = {"models/kernels.py", "models/compiled.py", "models/adhesion.py", "models/contact.py",
-              "models/drivetrain.py", "models/results.py", "electric/motor.py", "electric/foc.py"}
+    needed = {"models/kernels.py", "models/compiled.py", "models/adhesion.py", "models/laws/eq4.py",
+              "models/laws/polach.py", "models/contact.py", "models/drivetrain.py", "models/results.py",
+              "electric/motor.py", *FOC_ROOMS}
     assert needed <= files
     # the studies and the command line feed no compiled code: editing them must not recompile the kernels
     assert not {f for f in files if f.startswith("models/analysis/")} | ({"models/cli.py"} & files)
@@ -50,7 +56,7 @@ def _value(stdout):
 
 
 def test_editing_a_law_recompiles_the_cached_function_that_inlines_it(tmp_path):
-    """``creep_torque_vector`` (cached, called on every run's time series) inlines Eq. (4) of adhesion.py."""
+    """``creep_torque_vector`` (cached, called on every run's time series) inlines Eq. (4) of laws/eq4.py."""
     copy, env = _package_copy(tmp_path)
     # one wheel of the base case at creep s = 0.05: V = 10 m/s, r·ω = 10.5 m/s; T = r·N·μ(s)
     code = (f"import models\nassert models.__file__.startswith({str(copy)!r}), models.__file__\n"
@@ -69,10 +75,10 @@ def test_editing_a_law_recompiles_the_cached_function_that_inlines_it(tmp_path):
     env_debug = dict(env, NUMBA_DEBUG_CACHE="1")
     again = _run(copy, code, env_debug)
     assert "data loaded" in again  # unchanged sources: the cached machine code is used
-    adhesion = copy / "models" / "adhesion.py"
-    text = adhesion.read_text()
-    assert text.count("    mu = 0.3 * (") == 1
-    adhesion.write_text(text.replace("    mu = 0.3 * (", "    mu = 0.6 * ("))
+    law = copy / "models" / "laws" / "eq4.py"
+    text = law.read_text()
+    assert text.count("mu = 0.3 * (c[0]") == 1
+    law.write_text(text.replace("mu = 0.3 * (c[0]", "mu = 0.6 * (c[0]"))
     edited = _run(copy, code, env_debug)
     assert "data saved" in edited  # compiled anew
     assert abs(_value(edited) - 2.0 * first) < 1e-12
