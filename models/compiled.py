@@ -5,7 +5,12 @@ The laws' section is built from the registry (``models.adhesion.laws``): :func:`
 ``if kind == K0: law0 ... elif kind == K1: law1 ...`` of inlined functions, one link per law, so that a
 kernel with a compile-time ``kind`` compiles only that law, and one with a run-time ``kind`` (from the
 ``ContactTables``) every law, each with the same floating-point operations as its Python form. The chain is
-rebuilt when a law is registered; a kernel compiled after that inlines the new one."""
+rebuilt when a law is registered; a kernel compiled after that inlines the new one.
+
+None of these is cached on disk by itself: numba would stamp the cache with the file that defines each one
+only (``models.numba_cache``). They are compiled into the kernel that calls them, and the kernel is cached
+under the package's source stamp. The array functions called from Python (:func:`creep_torque_vector` on
+every run, :func:`mu_vector`) are made the kernels' way: cached, their factory closing over the stamp."""
 from __future__ import annotations
 
 import math
@@ -20,18 +25,16 @@ from . import adhesion, numba_cache
 from .adhesion import N_COEFFS
 from .contact import creep_speed, running_resistance, wheel_law
 
-numba_cache.install()  # before the first @njit(cache=True): the cache follows every source file a kernel uses
-
-didt = njit(cache=True)(park_didt)
-torque = njit(cache=True)(park_torque)
-power = njit(cache=True)(park_power)
-supply = njit(cache=True)(supply_voltage)
-law_at = njit(cache=True)(wheel_law)
-speed_reg = njit(cache=True)(creep_speed)
-resistance = njit(cache=True)(running_resistance)
-foc = njit(cache=True)(foc_step)
-traction = njit(cache=True)(traction_step)
-pwm = njit(cache=True)(pwm_voltage)
+didt = njit(park_didt)
+torque = njit(park_torque)
+power = njit(park_power)
+supply = njit(supply_voltage)
+law_at = njit(wheel_law)
+speed_reg = njit(creep_speed)
+resistance = njit(running_resistance)
+foc = njit(foc_step)
+traction = njit(traction_step)
+pwm = njit(pwm_voltage)
 
 
 # -- the adhesion laws ---------------------------------------------------------------------------
@@ -81,14 +84,14 @@ adhesion.on_change(_build_dispatch)
 coefficient_row = _row(N_COEFFS)
 
 
-@njit(cache=True, inline="always")  # inlined: a compile-time ``kind`` leaves one law in the code
+@njit(inline="always")  # inlined: a compile-time ``kind`` leaves one law in the code
 def mu(kind, s, w, c):
     """μ(s, w) of the law ``kind`` with coefficients ``c`` (``models.adhesion.law_mu``, compiled; from
     Python, call that one: this one's own compiled form knows the laws registered when it was compiled)."""
     return _law_mu(kind, s, w, c)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def mu_reg(kind, s, w, c, s_reg, V_reg):
     """``models.contact.regularized_mu``, compiled (the law's dispatch inlined)."""
     if s_reg > 0.0 and -s_reg < s < s_reg:
@@ -96,7 +99,7 @@ def mu_reg(kind, s, w, c, s_reg, V_reg):
     return mu(kind, s, w, c)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def wheel_creep_torque(law, r, N, omega_wheel, V, ct):
     """r·μ(s, w)·N of one wheel with law index ``law`` at wheel speed ``omega_wheel`` and vehicle speed
     ``V`` (``models.contact``; ``ct`` a ``ContactTables``)."""
@@ -107,7 +110,7 @@ def wheel_creep_torque(law, r, N, omega_wheel, V, ct):
     return r * N * mu_reg(ct.kinds[law], w / V_reg, w, c, ct.s_reg, V_reg)
 
 
-@njit(cache=True, inline="always")
+@njit(inline="always")
 def law_creep_torque(kind, c, r, N, omega_wheel, V, s_reg, v_min):
     """:func:`wheel_creep_torque` for a law given by its ``kind`` and coefficient tuple ``c`` (no table): the
     specialised kernels pass ``kind`` as a compile-time constant, so only that law is compiled in. The
@@ -117,37 +120,43 @@ def law_creep_torque(kind, c, r, N, omega_wheel, V, s_reg, v_min):
     return r * N * mu_reg(kind, w / V_reg, w, c, s_reg, V_reg)
 
 
-def _mu_vector(kind, s, w, c):
-    out = np.empty(s.shape[0])
-    for i in range(s.shape[0]):
-        out[i] = mu(kind, s[i], w[i], c)
-    return out
+def _make_vectors(stamp, cache):
+    """The compiled (mu_vector, creep_torque_vector) under ``stamp`` (in their closures: numba's cache key)."""
+
+    @njit(cache=cache)
+    def mu_vector_(kind, s, w, c):
+        stamp  # a closure cell: part of numba's cache key (models.numba_cache)
+        out = np.empty(s.shape[0])
+        for i in range(s.shape[0]):
+            out[i] = mu(kind, s[i], w[i], c)
+        return out
+
+    @njit(cache=cache)
+    def creep_torque_vector_(side, omega_wheel, V, x, ct):
+        stamp  # a closure cell: part of numba's cache key
+        out = np.empty(omega_wheel.shape[0])
+        for i in range(omega_wheel.shape[0]):
+            if side == 0:
+                law = law_at(x[i], ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
+                out[i] = wheel_creep_torque(law, ct.r_l, ct.N_l, omega_wheel[i], V[i], ct)
+            else:
+                law = law_at(x[i], ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
+                out[i] = wheel_creep_torque(law, ct.r_r, ct.N_r, omega_wheel[i], V[i], ct)
+        return out
+    return mu_vector_, creep_torque_vector_
 
 
-def _creep_torque_vector(side, omega_wheel, V, x, ct):
-    out = np.empty(omega_wheel.shape[0])
-    for i in range(omega_wheel.shape[0]):
-        if side == 0:
-            law = law_at(x[i], ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-            out[i] = wheel_creep_torque(law, ct.r_l, ct.N_l, omega_wheel[i], V[i], ct)
-        else:
-            law = law_at(x[i], ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-            out[i] = wheel_creep_torque(law, ct.r_r, ct.N_r, omega_wheel[i], V[i], ct)
-    return out
-
-
-_VECTORS = {}  # registry_stamp() -> the compiled (mu_vector, creep_torque_vector) of that registry
+_VECTORS = {}  # source stamp (the files' and the registry's) -> the compiled (mu_vector, creep_torque_vector)
 
 
 def _vectors():
-    """The compiled array functions for the registry as it is now: with the package's laws alone they use
-    numba's disk cache (keyed by the package's files); with a law registered at run time they compile
-    without it (its code is not among those files)."""
-    stamp = adhesion.registry_stamp()
+    """The compiled array functions for the sources and the registry as they are now: with the package's laws
+    alone they use numba's disk cache (keyed by the source stamp); with a law registered at run time they
+    compile without it."""
+    stamp = numba_cache.source_stamp()
     kernels = _VECTORS.get(stamp)
     if kernels is None:
-        cache = not adhesion.registered_laws()
-        kernels = _VECTORS[stamp] = (njit(cache=cache)(_mu_vector), njit(cache=cache)(_creep_torque_vector))
+        kernels = _VECTORS[stamp] = _make_vectors(stamp, not adhesion.registered_laws())
     return kernels
 
 
