@@ -11,12 +11,13 @@ The declaration (:class:`Spec`, in the field's ``metadata``) gives the docstring
 (:func:`table`, :func:`documented`) and the checks (:func:`check_fields`): the value's type, read from
 the resolved annotation (``float`` a real number but not a bool, ``int`` an integer, ``float | None``
 also None, ...); its bounds (``gt``, ``ge``, ``lt``, ``le``: a number, or a (number, message) pair
-when the bound needs its reason in the message); or its allowed values (``choices``). Rules that join
-several fields are the class's own (``models.parameters`` lists them per section).
+when the bound needs its reason in the message); or its allowed values (``choices``, with ``reason``
+when the refusal needs its own words). Rules that join several fields are the class's own
+(``models.parameters`` lists them per section).
 
 It lives in ``electric/`` (layer 0, no ``models`` import) so that the motor and the inverter classes can
 declare their parameters the same way; the error types are the caller's (``ValueError`` and
-``TypeError`` by default; ``models.parameters`` passes its ``ConfigError`` types).
+:class:`ParameterTypeError` by default; ``models.parameters`` passes its ``ConfigError`` types).
 """
 from __future__ import annotations
 
@@ -34,6 +35,11 @@ from dataclasses import dataclass, field
 SPEC = "spec"  # the metadata key of a field's Spec
 
 
+class ParameterTypeError(TypeError, ValueError):
+    """A parameter of the wrong type: a ``TypeError``, and a ``ValueError`` too, because the electric
+    classes refused every bad value with ``ValueError`` before they declared their fields."""
+
+
 @dataclass(frozen=True)
 class Spec:
     """A parameter's unit, description and source, and what it may be. A bound is a number, or a
@@ -46,6 +52,7 @@ class Spec:
     lt: object = None
     le: object = None
     choices: tuple = ()
+    reason: str = ""         # a value outside the choices: the message says this instead of "allowed: ..."
     finite: bool = True      # a number must be finite (False: a rule of the class checks it)
     fallback: str = ""       # an optional field left out (None) takes this field's value
     allowed: str = ""        # the table's "allowed" text, where the bounds alone would mislead
@@ -73,6 +80,17 @@ def _is_integer(v):
     return isinstance(v, numbers.Integral) and not isinstance(v, bool)
 
 
+def _is_plain_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _is_plain_integer(v):
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+#: the numeric type checks, each with the classes its quick path takes without asking (a bool is an int)
+_NUMERIC = {_is_number: (float, int), _is_plain_number: (float, int), _is_integer: (int,), _is_plain_integer: (int,)}
+
 _TYPE_RULES = {
     float: (_is_number, "a number (int or float, not a bool)"),
     int: (_is_integer, "an integer (not a bool)"),
@@ -81,7 +99,13 @@ _TYPE_RULES = {
 }
 
 
-def _type_rule(hint):
+#: Python's own int and float only (numpy scalars refused): a class whose values go to numba constants as
+#: they are says ``FIELD_TYPES = PLAIN_TYPES`` (the electric classes; a float32 would compile a float32 kernel)
+PLAIN_TYPES = {**_TYPE_RULES, float: (_is_plain_number, _TYPE_RULES[float][1]),
+               int: (_is_plain_integer, _TYPE_RULES[int][1])}
+
+
+def _type_rule(hint, rules=_TYPE_RULES):
     """(predicate, description, optional) of an annotation, or None where the class checks the value
     itself (``object``, ``tuple``)."""
     optional = False
@@ -92,7 +116,7 @@ def _type_rule(hint):
         if len(args) != 1:
             return None
         hint = args.pop()
-    rule = _TYPE_RULES.get(hint)
+    rule = rules.get(hint)
     return None if rule is None else (*rule, optional)
 
 
@@ -105,7 +129,17 @@ class _FieldRule:
     accepts: object  # value -> True if it passes every check (the fast path; the messages come from the checks)
 
 
-_FAST_NUMBERS = (float, int)
+def _number_accepts(fast, slow, lo, lo_open, hi, hi_open):
+    """``v -> lo <(=) v <(=) hi`` as one chained comparison for a value of a ``fast`` class (False for
+    NaN, and for ±inf unless a bound is closed at it, which :func:`_accepts` never asks for), ``slow(v,
+    within)`` for any other. Four closures, not one with flags: a stability map builds thousands of sets."""
+    if lo_open and hi_open:
+        return lambda v: lo < v < hi if v.__class__ in fast else slow(v, lambda x: lo < x < hi)
+    if lo_open:
+        return lambda v: lo < v <= hi if v.__class__ in fast else slow(v, lambda x: lo < x <= hi)
+    if hi_open:
+        return lambda v: lo <= v < hi if v.__class__ in fast else slow(v, lambda x: lo <= x < hi)
+    return lambda v: lo <= v <= hi if v.__class__ in fast else slow(v, lambda x: lo <= x <= hi)
 
 
 def _accepts(type_rule, spec):
@@ -113,43 +147,46 @@ def _accepts(type_rule, spec):
     stability map builds thousands of parameter sets. It may say no where they would pass (they then
     run, and pass), never yes where they would refuse."""
     is_type, _, optional = type_rule if type_rule is not None else (None, None, True)
-    numeric = is_type is _is_number
+    fast = _NUMERIC.get(is_type, ())  # the classes whose type needs no asking (a bool's class is bool)
     choices = spec.choices if spec is not None else ()
-    bounded = spec is not None and not choices and numeric
     lo = hi = None
-    if bounded:
+    if spec is not None and not choices and fast:
         lo = _bound(spec.gt if spec.gt is not None else spec.ge)[0]
         hi = _bound(spec.lt if spec.lt is not None else spec.le)[0]
-        bounded = lo is not None or hi is not None or spec.finite
-    lo_open = spec is not None and spec.gt is not None
-    hi_open = spec is not None and spec.lt is not None
+    if lo is not None or hi is not None or (fast and spec is not None and not choices and spec.finite):
+        # a bounded (or only finite) number: NaN and ±inf say no here; the checks say whether and why
+        lo_x, hi_x = (-math.inf if lo is None else lo), (math.inf if hi is None else hi)
+
+        def slow(v, within):
+            return within(v) if is_type(v) else v is None and optional
+        return _number_accepts(fast, slow, lo_x, spec.gt is not None or lo_x == -math.inf, hi_x,
+                               spec.lt is not None or hi_x == math.inf)
 
     def accepts(v):
         if v is None:
             return optional
-        if is_type is not None and not (numeric and v.__class__ in _FAST_NUMBERS) and not is_type(v):
+        if is_type is not None and v.__class__ not in fast and not is_type(v):
             return False
-        if choices:
-            return v in choices
-        if not bounded or not (v.__class__ in _FAST_NUMBERS or _is_number(v)):
-            return True
-        if not -math.inf < v < math.inf:
-            return False  # NaN and ±inf: the checks say whether and why
-        if lo is not None and (v <= lo if lo_open else v < lo):
-            return False
-        return hi is None or (v < hi if hi_open else v <= hi)
+        return not choices or v in choices
 
     return accepts
+
+
+@functools.lru_cache(maxsize=None)
+def _quick(cls) -> tuple:
+    """(name, accepts) of the init fields of ``cls``: :func:`check_fields`'s fast path."""
+    return tuple((rule.name, rule.accepts) for rule in field_rules(cls))
 
 
 @functools.lru_cache(maxsize=None)  # per class: a stability map builds thousands of parameter sets
 def field_rules(cls) -> tuple:
     """The checks of the init fields of ``cls``, read once from its fields and resolved annotations."""
     hints = typing.get_type_hints(cls)
+    types_ = getattr(cls, "FIELD_TYPES", _TYPE_RULES)
     rules = []
     for f in dataclasses.fields(cls):
         if f.init:
-            type_rule, spec = _type_rule(hints.get(f.name)), spec_of(f)
+            type_rule, spec = _type_rule(hints.get(f.name), types_), spec_of(f)
             rules.append(_FieldRule(f.name, f.default, type_rule, spec, _accepts(type_rule, spec)))
     return tuple(rules)
 
@@ -157,14 +194,25 @@ def field_rules(cls) -> tuple:
 # ----------------------------------------------------------------------------------------------
 # The check
 # ----------------------------------------------------------------------------------------------
-def _refuse_choice(section, rule, value, error):
+def _refuse_choice(section, rule, value, error, tail=""):
     near = difflib.get_close_matches(value, [str(c) for c in rule.spec.choices], n=1, cutoff=0.5) \
         if isinstance(value, str) else ()
     hint = f"did you mean {near[0]!r}? " if near else ""
-    raise error(f"{section}.{rule.name} = {value!r}: {hint}allowed: {', '.join(map(repr, rule.spec.choices))}")
+    allowed = rule.spec.reason or f"allowed: {', '.join(map(repr, rule.spec.choices))}"
+    raise error(f"{section}.{rule.name} = {value!r}: {hint}{allowed}{tail}")
 
 
-def check_type(section, rule: _FieldRule, value, type_error=TypeError):
+def _bounds_text(spec: Spec | None) -> str:
+    """A number's declared bounds for a type error's message ("" if none): " > 0", " in (0, 1]"."""
+    if spec is None or not any(b is not None for b in (spec.gt, spec.ge, spec.lt, spec.le)):
+        return ""
+    text = allowed_text(spec)
+    if spec.allowed:
+        return f", allowed: {text}"
+    return f" in {text}" if text[0] in "([" else f" {text}"
+
+
+def check_type(section, rule: _FieldRule, value, type_error=ParameterTypeError):
     """Refuse ``value`` of field ``rule`` of ``[section]`` if its type is not the annotation's (for a
     field with choices, naming them)."""
     if rule.type_rule is None:
@@ -172,9 +220,10 @@ def check_type(section, rule: _FieldRule, value, type_error=TypeError):
     ok, what, optional = rule.type_rule
     if ok(value) or (optional and value is None):
         return
-    if rule.spec is not None and rule.spec.choices:
-        _refuse_choice(section, rule, value, type_error)
     default = rule.default if rule.default is not dataclasses.MISSING else None
+    if rule.spec is not None and rule.spec.choices:
+        _refuse_choice(section, rule, value, type_error, f"; default {default!r}" if default is not None else "")
+    what += _bounds_text(rule.spec)
     if value is None:
         raise type_error(f"{section}.{rule.name} is missing (given as none): must be {what}"
                          + (f", e.g. the default {default!r}" if default is not None else ""))
@@ -197,7 +246,7 @@ def check_value(section, rule: _FieldRule, value, value_error=ValueError):
         if value not in spec.choices:
             _refuse_choice(section, rule, value, value_error)
         return
-    if rule.type_rule is None or rule.type_rule[0] is not _is_number:
+    if rule.type_rule is None or rule.type_rule[0] not in _NUMERIC:
         return  # bounds are for numbers: a field of another type is checked by the class's rules
     where = f"{section}.{rule.name} = {value!r}"
     unit = f" {spec.unit}" if spec.unit not in ("", "–") else ""
@@ -222,16 +271,16 @@ def check_value(section, rule: _FieldRule, value, value_error=ValueError):
             refuse(op, bound)
 
 
-def check_fields(section, obj, value_error=ValueError, type_error=TypeError):
+def check_fields(section, obj, value_error=ValueError, type_error=ParameterTypeError):
     """Check every init field of the dataclass ``obj`` (the section ``[section]``) against its
     annotation and its :class:`Spec`: all types first, then the bounds and choices."""
-    rules = field_rules(type(obj))
     values = obj.__dict__
-    for rule in rules:
-        if not rule.accepts(values[rule.name]):
+    for name, accepts in _quick(type(obj)):
+        if not accepts(values[name]):
             break
     else:
         return
+    rules = field_rules(type(obj))
     for rule in rules:
         check_type(section, rule, values[rule.name], type_error)
     for rule in rules:
@@ -254,7 +303,7 @@ def default_text(value):
         plain = repr(value).removesuffix(".0")
         mantissa, exponent = f"{value:.15e}".split("e")
         short = f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
-        return plain if "e" not in plain and len(plain) <= len(short) else short
+        return plain if "e" not in plain and len(plain) <= max(len(short), 5) else short  # 3000, 20000, 3e6
     if isinstance(value, (tuple, list)) and not value:
         return "[]"
     return repr(value)
@@ -285,7 +334,8 @@ TABLE_WIDTH = 108
 def table(cls, width=TABLE_WIDTH) -> str:
     """The reStructuredText table (name, unit, default, allowed, description and source) of the fields
     of ``cls`` that have a :class:`Spec`; long cells wrap."""
-    rows = [(f.name, s.unit, s.default_text or default_text(f.default), allowed_text(s), s.doc)
+    rows = [(f.name, s.unit, s.default_text or default_text(f.default),
+             "true | false" if isinstance(f.default, bool) and not s.allowed else allowed_text(s), s.doc)
             for f in dataclasses.fields(cls) for s in [spec_of(f)] if s is not None]
     if not rows:
         return ""

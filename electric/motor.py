@@ -24,6 +24,8 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from .fieldspec import PLAIN_TYPES, check_fields, documented, param
+
 
 class MotorConstants(NamedTuple):
     """The motor's constants as the hot path uses them, derived once by :class:`InductionMotor`."""
@@ -81,46 +83,30 @@ def park_power(u_alpha, u_beta, i_s_alpha, i_s_beta):
     return u_alpha * i_s_alpha + u_beta * i_s_beta
 
 
+@documented
 @dataclass(frozen=True)
 class InductionMotor:
     """Squirrel-cage induction motor on a direct-on-line sinusoidal supply (paper, Eqs. 5–7).
 
-    ==========  ======  =========  ====================================================================
-    parameter   unit    default    description and source
-    ==========  ======  =========  ====================================================================
-    Rs          Ω       0.288      stator resistance, paper Sec. 2
-    Rr          Ω       0.158      rotor resistance referred to the stator, paper Sec. 2
-    Lm          H       0.0412     peak stator–rotor mutual inductance, paper Sec. 2 (MODEL-NOTES 3)
-    Ls          H       0.0425     stator per-phase self-inductance, paper Sec. 2
-    Lr          H       0.0418     rotor per-phase self-inductance (L_r'), paper Sec. 2
-    pole_pairs  –       4          number of pole pairs p, paper Sec. 2
-    U           V       3000       peak phase supply voltage, paper Sec. 2 (MODEL-NOTES 3: peak phase)
-    f_supply    Hz      60         supply frequency, ω_e = 2π·f_supply, paper Sec. 2
-    ==========  ======  =========  ====================================================================
-
-    The inductance matrix is inverted once, here; the hot path uses the named constants :attr:`k`.
+    Each parameter's unit, default, allowed values and source are declared with it (``[motor]``; the
+    table below is made from them). The inductance matrix is inverted once, here; the hot path uses the
+    named constants :attr:`k`.
     """
 
-    Rs: float = 0.288
-    Rr: float = 0.158
-    Lm: float = 0.0412
-    Ls: float = 0.0425
-    Lr: float = 0.0418
-    pole_pairs: int = 4
-    U: float = 3000.0
-    f_supply: float = 60.0
+    FIELD_TYPES = PLAIN_TYPES  # Python's int and float: the values go to numba constants as they are
+
+    Rs: float = param(0.288, "Ω", "stator resistance, paper Sec. 2", gt=0)
+    Rr: float = param(0.158, "Ω", "rotor resistance referred to the stator, paper Sec. 2", gt=0)
+    Lm: float = param(0.0412, "H", "peak stator–rotor mutual inductance, paper Sec. 2 (MODEL-NOTES 3)", gt=0)
+    Ls: float = param(0.0425, "H", "stator per-phase self-inductance, paper Sec. 2", gt=0)
+    Lr: float = param(0.0418, "H", "rotor per-phase self-inductance (L_r'), paper Sec. 2", gt=0)
+    pole_pairs: int = param(4, "–", "number of pole pairs p, paper Sec. 2", ge=(1, "must be an integer >= 1"))
+    U: float = param(3000.0, "V", "peak phase supply voltage, paper Sec. 2 (MODEL-NOTES 3: peak phase)", gt=0)
+    f_supply: float = param(60.0, "Hz", "supply frequency, ω_e = 2π·f_supply, paper Sec. 2", gt=0)
     k: MotorConstants = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        for name in ("Rs", "Rr", "Lm", "Ls", "Lr", "U", "f_supply"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise TypeError(f"motor.{name} = {value!r} ({type(value).__name__}): must be a number (int or float, "
-                                f"not a bool)")
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"motor.{name} = {value!r}: must be a finite number > 0")
-        if isinstance(self.pole_pairs, bool) or not isinstance(self.pole_pairs, int) or self.pole_pairs < 1:
-            raise ValueError(f"motor.pole_pairs = {self.pole_pairs!r}: must be an integer >= 1")
+        check_fields("motor", self)
         Lss = self.Ls + 0.5 * self.Lm
         Lrr = self.Lr + 0.5 * self.Lm
         M = 1.5 * self.Lm

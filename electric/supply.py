@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .fieldspec import PLAIN_TYPES, check_fields, documented, param
 from .inverter import SQRT2, SQRT3
 
 
@@ -23,76 +24,66 @@ def check_positive(owner, name, value, allow_zero=False):
         raise ValueError(f"{owner}.{name} = {value!r}: must be a finite number {bound}")
 
 
+#: the current controllers of ``electric.current_control`` (``supply.current_controller``)
+CURRENT_CONTROLLERS = ("imc", "complex_2dof")
+_MODULATION = "must be in (0, 1] (fraction of the linear-modulation circle u_dc/sqrt(2))"
+
+
+@documented
 @dataclass(frozen=True)
 class SupplyFOC:
     """Inverter supply with rotor-flux-oriented current control (``[supply] kind = "foc"``).
 
-    =====================  =====  ==========  ===========================================================
-    parameter              unit   default     description and source
-    =====================  =====  ==========  ===========================================================
-    u_dc                   V      5196.15     DC-link voltage. Default √3·U (U = 3000 V, the paper's
-                                              peak phase voltage): the largest linear-SVPWM vector,
-                                              u_dc/√2, then equals the line supply's |u| = √(3/2)·U.
-    modulation_limit       –      1.0         fraction of u_dc/√2 the controller may use (≤ 1: the
-                                              circle inscribed in the hexagon; assumed)
-    T_s                    s      250e-6      controller sample time (traction controllers: 0.25–1 ms;
-                                              motulator's default 250 µs)
-    psi_r_ref              Vs     9.0         rotor-flux reference ψ_r (power-invariant). Assumed:
-                                              0.94 × the no-load flux of the line supply (9.54 Vs),
-                                              which leaves ≈ 2 % voltage margin at 94 rad/s and 10 kNm
-    alpha_c                rad/s  2π·200      current-loop bandwidth. Rule of thumb (assumed):
-                                              α_c ≈ 2π·f_s/20, f_s = 1/T_s = 4 kHz, so α_c·T_s ≈ 0.3
-                                              and the 1.5·T_s delay costs ≈ 27° at the crossover;
-                                              equals motulator 0.5.0's default
-    i_max                  A      800.0       current limit |i_s| (power-invariant magnitude; phase peak
-                                              √(2/3)·800 = 653 A). Assumed: ≈ 5.5 × the magnetising
-                                              current ψ_r_ref/M = 146 A; ≈ 28 kNm at ψ_r_ref
-    k_comp                 –      1.5         angle delay compensation k_comp·T_s·ω_s (Bae & Sul 2003);
-                                              0 switches it off
-    current_controller     –      "imc"       "imc": IMC PI with active resistance and explicit
-                                              decoupling (Harnefors & Nee 1998); "complex_2dof": 2DOF
-                                              complex-vector PI without feedforward (Briz, Degner &
-                                              Lorenz, IEEE TIA 36(3) 2000, the structure motulator
-                                              0.5.0 uses), see the module docstring
-    sampling_correction    –      True        feed the current loop and the flux model the period-mean
-                                              current (sample + j·ω_s·T_s²/(12·L_σ)·u); off, the flux
-                                              settles ≈ (ω_s·T_s)²/(12·σ) low (2.4 % at 60 Hz, 250 µs)
-    pwm                    –      False       False: averaged inverter (command = stator voltage);
-                                              True: carrier-based SVPWM, :func:`pwm_voltage`
-    f_sw                   Hz     1000.0      carrier (switching) frequency for ``pwm`` (traction:
-                                              500–1000 Hz). Only used when ``pwm`` is True
-    =====================  =====  ==========  ===========================================================
+    Each parameter's unit, default, allowed values and source are declared with it (the table below is
+    made from them); ``alpha_c·T_s <= 1`` is the class's own rule.
     """
 
-    u_dc: float = SQRT3 * 3000.0
-    modulation_limit: float = 1.0
-    T_s: float = 250e-6
-    psi_r_ref: float = 9.0
-    alpha_c: float = 2.0 * math.pi * 200.0
-    i_max: float = 800.0
-    k_comp: float = 1.5
-    current_controller: str = "imc"
-    sampling_correction: bool = True
-    pwm: bool = False
-    f_sw: float = 1000.0
+    FIELD_TYPES = PLAIN_TYPES  # Python's int and float: the values go to numba constants as they are
+
+    u_dc: float = param(
+        SQRT3 * 3000.0, "V", "DC-link voltage. Default √3·U (U = 3000 V, the paper's peak phase voltage): the "
+        "largest linear-SVPWM vector, u_dc/√2, then equals the line supply's |u| = √(3/2)·U.", gt=0,
+        default_text="5196.15")
+    modulation_limit: float = param(
+        1.0, "–", "fraction of u_dc/√2 the controller may use (≤ 1: the circle inscribed in the hexagon; assumed)",
+        gt=(0, _MODULATION), le=(1, _MODULATION))
+    T_s: float = param(
+        250e-6, "s", "controller sample time (traction controllers: 0.25–1 ms; motulator's default 250 µs)", gt=0,
+        le=(0.01, "must be <= 0.01 s (traction controllers sample at 0.25-1 ms)"), default_text="250e-6")
+    psi_r_ref: float = param(
+        9.0, "Vs", "rotor-flux reference ψ_r (power-invariant). Assumed: 0.94 × the no-load flux of the line "
+        "supply (9.54 Vs), which leaves ≈ 2 % voltage margin at 94 rad/s and 10 kNm", gt=0)
+    alpha_c: float = param(
+        2.0 * math.pi * 200.0, "rad/s", "current-loop bandwidth. Rule of thumb (assumed): α_c ≈ 2π·f_s/20, "
+        "f_s = 1/T_s = 4 kHz, so α_c·T_s ≈ 0.3 and the 1.5·T_s delay costs ≈ 27° at the crossover; equals "
+        "motulator 0.5.0's default", gt=0, default_text="2π·200")
+    i_max: float = param(
+        800.0, "A", "current limit |i_s| (power-invariant magnitude; phase peak √(2/3)·800 = 653 A). Assumed: "
+        "≈ 5.5 × the magnetising current ψ_r_ref/M = 146 A; ≈ 28 kNm at ψ_r_ref", gt=0)
+    k_comp: float = param(
+        1.5, "–", "angle delay compensation k_comp·T_s·ω_s (Bae & Sul 2003); 0 switches it off", ge=0)
+    current_controller: str = param(
+        "imc", "–", "\"imc\": IMC PI with active resistance and explicit decoupling (Harnefors & Nee 1998); "
+        "\"complex_2dof\": 2DOF complex-vector PI without feedforward (Briz, Degner & Lorenz, IEEE TIA 36(3) "
+        "2000, the structure motulator 0.5.0 uses), see ``electric.current_control``",
+        choices=CURRENT_CONTROLLERS, reason="must be 'imc' or 'complex_2dof'")
+    sampling_correction: bool = param(
+        True, "–", "feed the current loop and the flux model the period-mean current (sample + "
+        "j·ω_s·T_s²/(12·L_σ)·u); off, the flux settles ≈ (ω_s·T_s)²/(12·σ) low (2.4 % at 60 Hz, 250 µs)")
+    pwm: bool = param(
+        False, "–", "False: averaged inverter (command = stator voltage); True: carrier-based SVPWM, "
+        ":func:`~electric.inverter.pwm_voltage`")
+    f_sw: float = param(
+        1000.0, "Hz", "carrier (switching) frequency for ``pwm`` (traction: 500–1000 Hz). Only used when ``pwm`` "
+        "is True", gt=0)
 
     def __post_init__(self):
-        for name in ("u_dc", "T_s", "psi_r_ref", "alpha_c", "i_max", "f_sw"):
-            check_positive("supply", name, getattr(self, name))
-        check_positive("supply", "k_comp", self.k_comp, allow_zero=True)
-        m = self.modulation_limit
-        if not (isinstance(m, (int, float)) and math.isfinite(m) and 0.0 < m <= 1.0):
-            raise ValueError(f"supply.modulation_limit = {m!r}: must be in (0, 1] (fraction of the "
-                             f"linear-modulation circle u_dc/sqrt(2))")
-        for name in ("pwm", "sampling_correction"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"supply.{name} = {getattr(self, name)!r}: must be true or false")
-        if self.current_controller not in ("imc", "complex_2dof"):
-            raise ValueError(f"supply.current_controller = {self.current_controller!r}: must be 'imc' "
-                             f"or 'complex_2dof'")
-        if self.T_s > 0.01:
-            raise ValueError(f"supply.T_s = {self.T_s!r} s: must be <= 0.01 s (traction controllers "
-                             f"sample at 0.25-1 ms)")
+        check_fields("supply", self)
+        self.check_rules()
+
+    def check_rules(self):
+        """The rule that joins fields (the fields themselves checked; ``models.parameters`` checks them
+        with its own error types, then calls this)."""
         if self.alpha_c * self.T_s > 1.0:
             raise ValueError(f"supply.alpha_c = {self.alpha_c!r} rad/s: alpha_c*T_s = "
                              f"{self.alpha_c * self.T_s:.3g} must be <= 1 (the sampling delay would "

@@ -11,50 +11,29 @@ One sample, :func:`traction_step`: the ramped demand (:func:`ramped_demand`), th
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
 from .antislip import antislip_factor, antislip_torque, rim_acceleration, wheel_creep
+from .fieldspec import PLAIN_TYPES, check_fields, documented, param
 from .sampled import SampledController, check_layout
-from .supply import check_positive
 
 
 # ================================================================================================
 # Parameters
 # ================================================================================================
+#: what ``control.speed_feedback`` may be: the wheel's rim speed r·ω_wheel, or the vehicle speed V
+SPEED_FEEDBACKS = ("wheel", "vehicle")
+_K_MIN = "must be in [0, 1]"
+
+
+@documented
 @dataclass(frozen=True)
 class TractionControl:
     """Traction control above the FOC (``[control]``): torque demand, speed PI, anti-slip.
 
-    ==================  =========  ========  ========================================================
-    parameter           unit       default   description and source
-    ==================  =========  ========  ========================================================
-    T_demand            Nm         2000.0    motor-torque demand (tractive effort at the motor shaft).
-                                             Assumed: ≈ the direct-on-line operating torque
-    ramp_rate           Nm/s       20000.0   rate limit of the demand (assumed: 0 → 2 kNm in 0.1 s)
-    T_max               Nm         30000.0   |T_ref| limit of traction control (assumed; the FOC's
-                                             default current limit gives ≈ 28 kNm)
-    speed_control       –          False     True: a speed PI sets the torque, capped by the
-                                             ramped demand (cruise control)
-    speed_feedback      –          "wheel"   "wheel": r·ω_wheel; "vehicle": V
-    v_ref               m/s        20.0      speed target of the speed PI (assumed)
-    kp_speed            Nm/(m/s)   5000.0    speed PI proportional gain (assumed)
-    ki_speed            Nm/m       5000.0    speed PI integral gain (assumed); clamping anti-windup
-    wheel_radius        m          0.5       r, converts ω_wheel to a rim speed (assumed; the paper
-                                             does not give r)
-    antislip            –          True      re-adhesion control on or off
-    creep_threshold     –          0.05      creep (r·ω_wheel − V)/V above which the torque is
-                                             reduced (assumed; the dry peak of Eq. (4) is near 0.02,
-                                             the wet one near 0.1)
-    accel_threshold     m/s²       5.0       rim acceleration r·dω_wheel/dt above which the torque is
-                                             reduced (assumed; ≈ 0.5 g, far above a train's)
-    reduce_rate         1/s        20.0      rate at which the torque factor falls while slipping
-                                             (assumed: to zero in 50 ms)
-    recover_rate        1/s        1.0       rate at which it recovers afterwards (assumed)
-    k_min               –          0.0       lowest torque factor
-    V_min               m/s        0.5       creep denominator floor near standstill
-    ==================  =========  ========  ========================================================
+    Each parameter's unit, default, allowed values and source are declared with it (the table below is
+    made from them); ``|T_demand| <= T_max`` is the class's own rule.
 
     Anti-slip is the threshold scheme used in locomotives and EMUs (Pichlík & Zděnek, "Overview of
     slip control methods used in locomotives", Trans. Electr. Eng. 3(2) 2014, 38–43: the wheel's
@@ -65,41 +44,43 @@ class TractionControl:
     the creep or the rim acceleration exceeds its threshold and rises at ``recover_rate`` otherwise.
     """
 
-    T_demand: float = 2000.0
-    ramp_rate: float = 20000.0
-    T_max: float = 30000.0
-    speed_control: bool = False
-    speed_feedback: str = "wheel"
-    v_ref: float = 20.0
-    kp_speed: float = 5000.0
-    ki_speed: float = 5000.0
-    wheel_radius: float = 0.5
-    antislip: bool = True
-    creep_threshold: float = 0.05
-    accel_threshold: float = 5.0
-    reduce_rate: float = 20.0
-    recover_rate: float = 1.0
-    k_min: float = 0.0
-    V_min: float = 0.5
+    FIELD_TYPES = PLAIN_TYPES  # Python's int and float: the values go to numba constants as they are
+
+    T_demand: float = param(2000.0, "Nm", "motor-torque demand (tractive effort at the motor shaft). Assumed: ≈ "
+                            "the direct-on-line operating torque")
+    ramp_rate: float = param(20000.0, "Nm/s", "rate limit of the demand (assumed: 0 → 2 kNm in 0.1 s)", gt=0)
+    T_max: float = param(30000.0, "Nm", "|T_ref| limit of traction control (assumed; the FOC's default current "
+                         "limit gives ≈ 28 kNm)", gt=0)
+    speed_control: bool = param(False, "–", "True: a speed PI sets the torque, capped by the ramped demand "
+                                "(cruise control)")
+    speed_feedback: str = param("wheel", "–", "\"wheel\": r·ω_wheel; \"vehicle\": V", choices=SPEED_FEEDBACKS,
+                                reason="must be 'wheel' or 'vehicle'")
+    v_ref: float = param(20.0, "m/s", "speed target of the speed PI (assumed)", ge=0)
+    kp_speed: float = param(5000.0, "Nm/(m/s)", "speed PI proportional gain (assumed)", ge=0)
+    ki_speed: float = param(5000.0, "Nm/m", "speed PI integral gain (assumed); clamping anti-windup", ge=0)
+    wheel_radius: float = param(0.5, "m", "r, converts ω_wheel to a rim speed (assumed; the paper does not give "
+                                "r)", gt=0)
+    antislip: bool = param(True, "–", "re-adhesion control on or off")
+    creep_threshold: float = param(0.05, "–", "creep (r·ω_wheel − V)/V above which the torque is reduced "
+                                   "(assumed; the dry peak of Eq. (4) is near 0.02, the wet one near 0.1)", gt=0)
+    accel_threshold: float = param(5.0, "m/s²", "rim acceleration r·dω_wheel/dt above which the torque is "
+                                   "reduced (assumed; ≈ 0.5 g, far above a train's)", gt=0)
+    reduce_rate: float = param(20.0, "1/s", "rate at which the torque factor falls while slipping (assumed: to "
+                               "zero in 50 ms)", gt=0)
+    recover_rate: float = param(1.0, "1/s", "rate at which it recovers afterwards (assumed)", gt=0)
+    k_min: float = param(0.0, "–", "lowest torque factor", ge=(0, _K_MIN), le=(1, _K_MIN))
+    V_min: float = param(0.5, "m/s", "creep denominator floor near standstill", gt=0)
 
     def __post_init__(self):
+        check_fields("control", self)
+        self.check_rules()
+
+    def check_rules(self):
+        """The rule that joins fields (the fields themselves checked; ``models.parameters`` checks them
+        with its own error types, then calls this)."""
         T = self.T_demand
-        if not (isinstance(T, (int, float)) and math.isfinite(T)):
-            raise ValueError(f"control.T_demand = {T!r}: must be a finite number")
-        for name in ("ramp_rate", "T_max", "wheel_radius", "creep_threshold", "accel_threshold",
-                     "reduce_rate", "recover_rate", "V_min"):
-            check_positive("control", name, getattr(self, name))
-        for name in ("v_ref", "kp_speed", "ki_speed"):
-            check_positive("control", name, getattr(self, name), allow_zero=True)
-        if not (isinstance(self.k_min, (int, float)) and 0.0 <= self.k_min <= 1.0):
-            raise ValueError(f"control.k_min = {self.k_min!r}: must be in [0, 1]")
         if abs(T) > self.T_max:
             raise ValueError(f"control.T_demand = {T!r} Nm: |T_demand| must be <= T_max = {self.T_max!r} Nm")
-        for name in ("speed_control", "antislip"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"control.{name} = {getattr(self, name)!r}: must be true or false")
-        if self.speed_feedback not in ("wheel", "vehicle"):
-            raise ValueError(f"control.speed_feedback = {self.speed_feedback!r}: must be 'wheel' or 'vehicle'")
 
 
 # ================================================================================================

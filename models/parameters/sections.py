@@ -28,14 +28,14 @@ def section(cls):
 
 
 class _Section:
-    """Mixin of the parameter sections: a section checks its fields and rules when it is built, before
-    the checks of an electric class it extends."""
+    """Mixin of the parameter sections: a section checks its fields and rules when it is built, then
+    the rules of an electric class it extends (whose fields it has just checked, with ``ConfigError``)."""
 
     def __post_init__(self):
         check_section(_NAMES.get(type(self)) or type(self).__name__.lower(), self)
-        parent = getattr(super(), "__post_init__", None)
-        if parent is not None:
-            parent()
+        parent_rules = getattr(super(), "check_rules", None)
+        if parent_rules is not None:
+            parent_rules()
 
 
 @section
