@@ -24,7 +24,6 @@ from .sampled import SampledController, check_layout
 # ================================================================================================
 #: what ``control.speed_feedback`` may be: the wheel's rim speed r·ω_wheel, or the vehicle speed V
 SPEED_FEEDBACKS = ("wheel", "vehicle")
-_K_MIN = "must be in [0, 1]"
 
 
 @documented
@@ -32,8 +31,8 @@ _K_MIN = "must be in [0, 1]"
 class TractionControl:
     """Traction control above the FOC (``[control]``): torque demand, speed PI, anti-slip.
 
-    Each parameter's unit, default, allowed values and source are declared with it (the table below is
-    made from them); ``|T_demand| <= T_max`` is the class's own rule.
+    The table at the end is made from the declarations of the fields (unit, default, allowed values,
+    source); the class's own rule is ``|T_demand| <= T_max``.
 
     Anti-slip is the threshold scheme used in locomotives and EMUs (Pichlík & Zděnek, "Overview of
     slip control methods used in locomotives", Trans. Electr. Eng. 3(2) 2014, 38–43: the wheel's
@@ -68,7 +67,8 @@ class TractionControl:
     reduce_rate: float = param(20.0, "1/s", "rate at which the torque factor falls while slipping (assumed: to "
                                "zero in 50 ms)", gt=0)
     recover_rate: float = param(1.0, "1/s", "rate at which it recovers afterwards (assumed)", gt=0)
-    k_min: float = param(0.0, "–", "lowest torque factor", ge=(0, _K_MIN), le=(1, _K_MIN))
+    k_min: float = param(0.0, "–", "lowest torque factor", ge=(0, "must be in [0, 1]"),
+                         le=(1, "must be in [0, 1]"))
     V_min: float = param(0.5, "m/s", "creep denominator floor near standstill", gt=0)
 
     def __post_init__(self):

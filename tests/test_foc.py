@@ -413,3 +413,29 @@ def test_current_model_flux_estimate_follows_the_true_flux_from_a_cold_start():
     assert np.abs(r.samples[k, FO_PSI] / psi_true_at_samples[k] - 1).max() < 1e-3
     assert psi[int(round(0.5 / 1e-5))] == pytest.approx(s.psi_r_ref * (1 - math.exp(-0.5 / tau_r)), rel=0.01)
     assert r.torque[r.t > 1.4].mean() == pytest.approx(5000.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("build, words", [
+    (lambda: SupplyFOC(T_s="1e-4"), r"supply\.T_s = '1e-4' \(str\): must be a number .* in \(0, 0\.01\]"),
+    (lambda: SupplyFOC(modulation_limit=True), r"supply\.modulation_limit = True \(bool\)"),
+    (lambda: SupplyFOC(current_controller=3), r"supply\.current_controller = 3: must be 'imc' or 'complex_2dof'"),
+    (lambda: TractionControl(k_min=True), r"control\.k_min = True \(bool\): .* in \[0, 1\]"),
+    (lambda: TractionControl(T_demand=False), r"control\.T_demand = False \(bool\)"),
+    (lambda: TractionControl(speed_feedback=None), r"control\.speed_feedback = None: must be 'wheel' or 'vehicle'"),
+])
+def test_a_wrong_type_is_refused_naming_what_is_allowed(build, words):
+    # a bool is not taken as 1 or 0 (it was, for modulation_limit, k_min and T_demand built directly)
+    with pytest.raises(ValueError, match=words) as info:
+        build()
+    assert isinstance(info.value, TypeError)
+
+
+def test_the_supply_and_control_tables_come_from_the_declarations():
+    import dataclasses
+    for cls in (SupplyFOC, TractionControl):
+        rows = {line.split()[0]: line.split()[1] for line in cls.__doc__.splitlines()
+                if line and not line.startswith((" ", "=")) and len(line.split()) > 3}
+        for f in dataclasses.fields(cls):
+            assert rows[f.name] == f.metadata["spec"].unit
+    assert "2π·200" in SupplyFOC.__doc__ and "motulator 0.5.0's default" in SupplyFOC.__doc__
+    assert "Pichlík & Zděnek" in TractionControl.__doc__

@@ -100,3 +100,28 @@ def test_torque_formula_is_eq6():
 def test_motor_refuses_bad_parameters(kwargs, words):
     with pytest.raises(ValueError, match=words):
         InductionMotor(**kwargs)
+
+
+def test_a_non_integer_pole_pair_count_is_refused_with_its_bound():
+    # an integer field is bounded like a number: the message says both what type and what range
+    for bad in (2.5, True, "4", None):
+        with pytest.raises(ValueError, match=r"motor\.pole_pairs.*must be an integer.*>= 1"):
+            InductionMotor(pole_pairs=bad)
+    with pytest.raises(ValueError, match=r"motor\.pole_pairs = -2: must be an integer >= 1"):
+        InductionMotor(pole_pairs=-2)
+
+
+def test_the_motor_takes_python_numbers_only():
+    # its values go to the numba constants as they are: a float32 would compile a float32 kernel
+    np = pytest.importorskip("numpy")
+    with pytest.raises(TypeError, match=r"motor\.Lm = np\.float32\(0\.04"):
+        InductionMotor(Lm=np.float32(0.0412))
+    assert InductionMotor(Lm=np.float64(0.0412)).k == InductionMotor(Lm=0.0412).k
+
+
+def test_the_motor_table_gives_every_parameter_its_unit_and_source():
+    doc = InductionMotor.__doc__
+    for name, unit in (("Rs", "Ω"), ("Rr", "Ω"), ("Lm", "H"), ("Ls", "H"), ("Lr", "H"), ("pole_pairs", "–"),
+                       ("U", "V"), ("f_supply", "Hz")):
+        row = next(line for line in doc.splitlines() if line.startswith(name + " "))
+        assert row.split()[1] == unit and "paper Sec. 2" in row

@@ -196,3 +196,52 @@ def test_a_speed_given_one_way_replaces_the_other_in_every_layer(build, V, s0):
 def test_both_speeds_in_one_layer_are_refused(build):
     with pytest.raises(ConfigError, match="given together: give the vehicle speed V .* not both"):
         build()
+
+
+def test_an_integer_field_is_bounded_too():
+    @dataclass(frozen=True)
+    class Gear:
+        teeth: int = param(20, "–", "number of teeth, assumed", ge=5)
+
+        def __post_init__(self):
+            check_fields("gear", self)
+
+    with pytest.raises(ValueError, match=r"gear\.teeth = 4: must be a finite number >= 5"):
+        Gear(teeth=4)
+    with pytest.raises(TypeError, match=r"gear\.teeth = 20\.0 \(float\): must be an integer \(not a bool\) >= 5"):
+        Gear(teeth=20.0)
+    assert Gear(teeth=5).teeth == 5
+
+
+def test_the_quick_yes_never_passes_what_the_checks_refuse():
+    """check_fields' fast path (one comparison per field) against the full checks, field by field."""
+    import math
+
+    import numpy as np
+
+    from electric.fieldspec import check_type, check_value, field_rules
+    values = (-1, 0, 0.0, 1e-3, 0.5, 1, 1.0, 2.5, 4, 1e300, -math.inf, math.inf, math.nan, True, False, None, "x",
+              "imc", "wheel", np.float32(1.0), np.float64(1.0), np.int64(4), [1.0])
+    for cls in SECTIONS.values():
+        for rule in field_rules(cls):
+            for v in values:
+                if rule.accepts(v):
+                    check_type("s", rule, v)
+                    check_value("s", rule, v)
+
+
+def test_the_supply_and_control_sections_check_the_inherited_fields_as_config_errors():
+    from models.parameters import Control, Supply
+    with pytest.raises(ConfigError, match=r"supply\.T_s = 0\.02 s: must be <= 0\.01 s"):
+        Supply(T_s=0.02)
+    with pytest.raises(ConfigError, match=r"control\.k_min = 2: must be in \[0, 1\]"):
+        Control(k_min=2)
+    with pytest.raises(ValueError, match=r"alpha_c\*T_s = 1\.25 must be <= 1"):  # the class's own rule, once
+        Supply(alpha_c=5000.0)
+    assert "kind" in Supply.__doc__ and "u_dc" in Supply.__doc__ and "derived, not a key" in Control.__doc__
+
+
+def test_a_non_integer_pole_pair_count_in_a_config_names_its_bound():
+    with pytest.raises(ConfigError, match=r"motor\.pole_pairs = 2\.5 \(float\): must be an integer \(not a bool\) >= 1; "
+                                          r"default 4"):
+        from_dict({"motor": {"pole_pairs": 2.5}})

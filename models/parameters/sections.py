@@ -172,8 +172,8 @@ class Supply(_Section, SupplyFOC):
     """The motor's supply (``[supply]``): ``kind = "line"`` is Eq. (5) as printed, a fixed-amplitude,
     fixed-frequency sinusoid direct on line (the paper; the default). ``kind = "foc"`` is an inverter
     with rotor-flux-oriented current control, sampled at ``T_s`` with a zero-order hold and a one-sample
-    computation delay; its parameters (units, defaults, sources) are those of
-    :class:`electric.SupplyFOC`, documented in ``docs/foc.md``; they are ignored with ``kind = "line"``.
+    computation delay; its parameters are declared in :class:`electric.SupplyFOC` (``docs/foc.md``) and
+    listed, with ``kind``, in the table below; they are ignored with ``kind = "line"``.
     """
 
     kind: str = param("line", "–", "\"line\" (paper Eq. 5) | \"foc\" (paper Sec. 2 names field-oriented control)",
@@ -183,14 +183,17 @@ class Supply(_Section, SupplyFOC):
 @section
 class Control(_Section, TractionControl):
     """Traction control above the FOC (``[control]``, used with ``supply.kind = "foc"``): a torque
-    demand with a ramp, an optional speed controller, anti-slip. The parameters (units, defaults,
-    sources) are those of :class:`electric.TractionControl` (``docs/foc.md``), except the wheel radius,
-    which is the wheelset's mean radius. The measured wheel speed is χ·ω_motor (a motor-mounted speed
+    demand with a ramp, an optional speed controller, anti-slip. The parameters are declared in
+    :class:`electric.TractionControl` (``docs/foc.md``) and listed in the table below, except the wheel
+    radius, which is the wheelset's mean radius. The measured wheel speed is χ·ω_motor (a motor-mounted speed
     sensor, as in most traction drives); the vehicle speed is the model's V (an ideal reference speed).
     """
 
     #: Fields a config does not set: derived from other sections (by DriveParameters).
     DERIVED: ClassVar[tuple] = ("wheel_radius",)
+
+    wheel_radius: float = param(0.5, "m", "derived, not a key: the wheelset's mean radius r̄ = (r_l + r_r)/2, set by "
+                                "DriveParameters; converts ω_wheel to a rim speed", gt=0)
 
 
 SECTIONS = {"motor": InductionMotor, "drivetrain": Drivetrain, "wheelset": Wheelset, "track": Track,
