@@ -203,12 +203,11 @@ def _refuse_choice(section, rule, value, error, tail=""):
 
 
 def _bounds_text(spec: Spec | None) -> str:
-    """A number's declared bounds for a type error's message ("" if none): " > 0", " in (0, 1]"."""
-    if spec is None or not any(b is not None for b in (spec.gt, spec.ge, spec.lt, spec.le)):
+    """A number's declared bounds for a type error's message: " > 0", " in (0, 1]"; "" if none, or if
+    the table's text says more than the bounds (``allowed``: the value message gives it)."""
+    if spec is None or spec.allowed or not any(b is not None for b in (spec.gt, spec.ge, spec.lt, spec.le)):
         return ""
     text = allowed_text(spec)
-    if spec.allowed:
-        return f", allowed: {text}"
     return f" in {text}" if text[0] in "([" else f" {text}"
 
 
