@@ -366,17 +366,6 @@ def _vehicle_control(step, t, h, y, km, foc, n_sub, chi, cps, fstates, fouts, tp
 
 
 @njit
-def _foc_sample(y, ctl):
-    """The one drive's controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
-    the current loop, whose voltage is held until the next sample (the one-sample computation delay)."""
-    _traction(ctl.tstate, ctl.tp, ctl.chi * y[4], y[15], ctl.tout)
-    _foc(ctl.fstate, ctl.cp, y[8], y[9], y[4], ctl.tout[0], ctl.fout)
-    ctl.hold[0] = ctl.fout[0]
-    ctl.hold[1] = ctl.fout[1]
-    ctl.hold[2] = ctl.fout[2]
-
-
-@njit
 def _vehicle_row(out, row, y, plant, ctl):
     """Output row ``row`` of the vehicle kernel: the state, each drive's wheel-load scales, each drive's held
     command."""
@@ -413,6 +402,8 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
             if y.shape[0] != N_Y:
                 raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
             drive, km, ct, cs, cl, cr = plant
+            if FOC:  # the controller's fields bound once: read from the tuple per step they cost 8 % (measured)
+                n_sub, chi, cp, fstate, fout, tp, tstate, tout, hold, use_pwm, u_dc, f_sw = ctl
         n = y.shape[0]
         dk = np.empty(n)
         acc = np.empty(n)
@@ -431,15 +422,22 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                 _vehicle_control(step, t, h, y, plant.km, ctl.foc, ctl.n_sub, ctl.chi, ctl.cps, ctl.fstates, ctl.fouts,
                                  ctl.tps, ctl.tstates, ctl.touts, ctl.hold, ctl.use_pwm, ctl.u_dc, ctl.f_sw, volt)
             elif FOC:
-                if step % ctl.n_sub == 0:
-                    _foc_sample(y, ctl)
-                if ctl.use_pwm:  # the inverter's switched voltage, else the averaged inverter's
-                    ua0, ub0 = _pwm(t, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
-                    ua1, ub1 = _pwm(t + half, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
-                    ua2, ub2 = _pwm(t + h, ctl.hold[0], ctl.hold[1], ctl.u_dc, ctl.f_sw)
+                if step % n_sub == 0:
+                    # the controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
+                    # the current loop, whose voltage is held until the next sample (the one-sample computation
+                    # delay); written here, not in a helper: a call taking the arrays increfs each (measured)
+                    _traction(tstate, tp, chi * y[4], y[15], tout)
+                    _foc(fstate, cp, y[8], y[9], y[4], tout[0], fout)
+                    hold[0] = fout[0]
+                    hold[1] = fout[1]
+                    hold[2] = fout[2]
+                if use_pwm:  # the inverter's switched voltage, else the averaged inverter's
+                    ua0, ub0 = _pwm(t, hold[0], hold[1], u_dc, f_sw)
+                    ua1, ub1 = _pwm(t + half, hold[0], hold[1], u_dc, f_sw)
+                    ua2, ub2 = _pwm(t + h, hold[0], hold[1], u_dc, f_sw)
                 else:
-                    ua0 = ua1 = ua2 = ctl.hold[0]
-                    ub0 = ub1 = ub2 = ctl.hold[1]
+                    ua0 = ua1 = ua2 = hold[0]
+                    ub0 = ub1 = ub2 = hold[1]
             else:
                 ua0, ub0 = _supply(t, km)
                 ua1, ub1 = _supply(t + half, km)
@@ -489,9 +487,9 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                     for i in range(16):
                         out[row, i] = y[i]
                     if FOC:
-                        out[row, 16] = ctl.hold[0]
-                        out[row, 17] = ctl.hold[1]
-                        out[row, 18] = ctl.hold[2]
+                        out[row, 16] = hold[0]
+                        out[row, 17] = hold[1]
+                        out[row, 18] = hold[2]
                 row += 1
         return 0, n_steps, row - row0
     return rk4
