@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from finite_difference import sync_frame_jacobians
 
 from models import ConfigError, DriveParameters, loads_config, simulate
 from models.analysis import stability as st
@@ -199,16 +200,7 @@ def test_start_from_standstill_is_finite_and_the_vehicle_moves_off():
                          ids=["relaxation", "vehicle", "unequal", "all"])
 def test_jacobian_with_contact_states_matches_finite_differences(extra):
     p = loads_config("", extra)
-    op = st.operating_point(p)
-    model = st.SyncFrameModel(p)
-    J = model.jacobian(op.x)
-    Jn = np.zeros_like(J)
-    for j in range(model.n):
-        h = 1e-6 * max(1.0, abs(op.x[j]))
-        xp, xm = op.x.copy(), op.x.copy()
-        xp[j] += h
-        xm[j] -= h
-        Jn[:, j] = (model.rhs(xp) - model.rhs(xm)) / (2 * h)
+    op, J, Jn = sync_frame_jacobians(p)
     assert np.max(np.abs(J - Jn)) < 1e-6 * np.max(np.abs(J))
 
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from finite_difference import sync_frame_jacobians
 
 from models import ConfigError, DriveParameters, adhesion, loads_config, simulate
 from models.analysis import stability as st
@@ -147,16 +148,7 @@ def test_registered_law_slopes_match_finite_differences(s):
 
 def test_stability_jacobian_with_the_registered_law_matches_finite_differences():
     p = DriveParameters().replace(track=dict(adhesion="atan-dry"), drivetrain=dict(k2=3e7, c3=80.0, I_kr=70.0))
-    op = st.operating_point(p)
-    model = st.SyncFrameModel(p)
-    J = model.jacobian(op.x)
-    Jn = np.zeros_like(J)
-    for j in range(J.shape[1]):
-        h = 1e-6 * max(1.0, abs(op.x[j]))
-        xp, xm = op.x.copy(), op.x.copy()
-        xp[j] += h
-        xm[j] -= h
-        Jn[:, j] = (model.rhs(xp) - model.rhs(xm)) / (2 * h)
+    op, J, Jn = sync_frame_jacobians(p)
     assert np.max(np.abs(J - Jn)) < 1e-6 * np.max(np.abs(J))
     # the creep damping of the law enters: its slope at the operating point, through ∂μ/∂s and ∂μ/∂w
     assert op.T_creep_l == pytest.approx(p.wheelset.r * p.normal_force * p.adhesion_law().mu(op.creep_l, op.creep_l * p.V),

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from finite_difference import sync_frame_jacobians
 
 from models import DriveParameters, simulate
 from models.analysis import stability as st
@@ -26,16 +27,7 @@ def test_analytic_creep_slopes_match_finite_differences(law, s):
 def test_jacobian_matches_finite_differences(adhesion):
     p = DriveParameters().replace(track=dict(adhesion=adhesion),
                                   drivetrain=dict(k2=3e7, c3=80.0, I_kr=70.0))
-    op = st.operating_point(p)
-    model = st.SyncFrameModel(p)
-    J = model.jacobian(op.x)
-    Jn = np.zeros_like(J)
-    for j in range(11):
-        h = 1e-6 * max(1.0, abs(op.x[j]))
-        xp, xm = op.x.copy(), op.x.copy()
-        xp[j] += h
-        xm[j] -= h
-        Jn[:, j] = (model.rhs(xp) - model.rhs(xm)) / (2 * h)
+    op, J, Jn = sync_frame_jacobians(p)
     assert np.max(np.abs(J - Jn)) < 1e-6 * np.max(np.abs(J))
 
 
