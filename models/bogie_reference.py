@@ -11,7 +11,7 @@ creep torques T = r·N·μ(s), s = (r·φ̇ − ẋ_b)/ẋ_b, pushing its bogie 
 
     M = blockdiag(I_1 … I_n, m_1 … m_nb, m_c)
     K = blockdiag(K_1 … K_n, 0) + Σ_j k_j·(e_j − e_c)(e_j − e_c)ᵀ
-    D = blockdiag(C_1 … C_n, 0) + Σ_j c_j·(e_j − e_c)(e_j − e_c)ᵀ + the creep's slopes
+    D = blockdiag(C_1 … C_n, 0) + Σ_j c_j·(e_j − e_c)(e_j − e_c)ᵀ + c_body·e_c·e_cᵀ + the creep's slopes
 
 With the creep, each wheel i of drive k with a = ∂T/∂φ̇ and b = ∂T/∂V (central differences of the law,
 ``models.contact.regularized_mu``, as in ``models.vehicle_reference.block_matrices``) adds D[i, i] += a,
@@ -52,13 +52,15 @@ def _creep_slopes(p, side, omega, V):
     return (T(omega + e_w, V) - T(omega - e_w, V)) / (2 * e_w), (T(omega, V + e_v) - T(omega, V - e_v)) / (2 * e_v)
 
 
-def bogie_block_matrices(axles, bogie_of, m_body, m_bogies, k_rods, c_rods, include_creep=False, state=None):
+def bogie_block_matrices(axles, bogie_of, m_body, m_bogies, k_rods, c_rods, include_creep=False, state=None,
+                         c_body=0.0):
     """Hand-built (M, K, D) of the Bo'Bo' with bogies on rods on (φ of each drive, x of each bogie, x_c).
 
     ``axles``: the drives' ``DriveParameters``; ``bogie_of[k]``: the bogie (0, 1, …) drive k sits on;
     ``m_body`` [kg]; ``m_bogies``, ``k_rods`` [N/m], ``c_rods`` [N s/m]: one per bogie. With
     ``include_creep``, ``state`` = (wheel speeds (n, 2) [rad/s], bogie speeds (nb,) [m/s]) is where the
-    creep's slopes are taken. Relaxation of the creep force is not in this reference (refused)."""
+    creep's slopes are taken; ``c_body`` [N s/m]: a damping of the body against the ground (a running
+    resistance's slope F_res'(V)). Relaxation of the creep force is not in this reference (refused)."""
     n, nb = len(axles), len(m_bogies)
     if len(bogie_of) != n or not all(0 <= b < nb for b in bogie_of) or not len(k_rods) == len(c_rods) == nb:
         raise ValueError(f"bogie_block_matrices: {n} drives need {n} bogie indices in 0..{nb - 1} (got {bogie_of!r}) "
@@ -70,6 +72,7 @@ def bogie_block_matrices(axles, bogie_of, m_body, m_bogies, k_rods, c_rods, incl
         M[sl, sl], K[sl, sl], D[sl, sl] = matrices(p)
     c = size - 1
     M[c, c] = m_body
+    D[c, c] = c_body
     for j in range(nb):
         b = 4 * n + j
         M[b, b] = m_bogies[j]

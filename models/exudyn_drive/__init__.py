@@ -46,7 +46,8 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
 The other rooms: ``items`` (``DriveItems``, the drives' names, the shared rail ground), ``coordinates``
 (the user's vehicle and wheel coordinates and wheel loads, and their initial-speed check) and
 ``linearization`` (``linearized_mechanics``, ``settings_for``, ``reduction_matrix``,
-``drive_tractive_force``: the assembled system at its current state). Every public name is importable
+``drive_tractive_force``: the assembled system at its current state), ``system_modes`` (``linearize``: the
+modes of a user's whole system with drives, the motors in the synchronous frame). Every public name is importable
 from ``models.exudyn_drive``.
 
 **Where the vehicle speed enters.** By default V is the constant of the parameters (an infinitely heavy
@@ -70,10 +71,12 @@ from .items import DRIVES_KEY, GROUND_NAME, DriveItems, rail_ground
 from .linearization import OVT, drive_tractive_force, linearized_mechanics, reduction_matrix, settings_for
 from .motor import MOTOR_COORDINATES, MOTOR_FORMS
 from .sensors import sensor_data, sensor_states, timeseries_from_sensors
+from .system_modes import SystemLinearization, SystemMode, linearize
 
 __all__ = ["add_drive", "DriveItems", "GEAR_FORMS", "MOTOR_FORMS", "CREEP_FUNCTIONS", "MOTOR_COORDINATES",
            "add_vehicle_mass", "symbolic_mu", "SYMBOLIC_MAX_COORDINATES",
            "DriveController", "run_controllers", "add_prestep",
            "sensor_data", "sensor_states", "timeseries_from_sensors",
            "linearized_mechanics", "settings_for", "reduction_matrix", "drive_tractive_force",
+           "linearize", "SystemLinearization", "SystemMode",
            "rail_ground", "GROUND_NAME", "DRIVES_KEY", "PRESTEP_KEY", "CONTROLLERS_KEY", "OVT", "esym"]

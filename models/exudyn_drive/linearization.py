@@ -70,7 +70,9 @@ def drive_tractive_force(mbs, items):
 
 def linearized_mechanics(mbs, items, params, include_creep=False):
     """Exudyn's mass, stiffness and damping matrices of the drive (``ComputeLinearizedSystem``),
-    reduced to (φ1, φ2, φ3, φ4), at the system's current state.
+    reduced to (φ1, φ2, φ3, φ4), at the system's initial state (Exudyn's static solver starts from the
+    initial state and sets the current one to it; ``linearize(..., at="current")`` in ``system_modes``
+    linearizes at the current state).
 
     With ``include_creep=False`` the contact's forces are switched off for the linearization (and back on),
     so the result is the drivetrain of Eq. (1) alone. With ``include_creep=True`` the damping matrix also
