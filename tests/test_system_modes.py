@@ -213,3 +213,18 @@ def test_bad_input_is_refused_by_name():
     mbs3 = exu.SystemContainer().AddSystem()
     with pytest.raises(ValueError, match="'axle1' is not a drive of this system"):
         linearize(mbs3, drives)
+
+
+def test_the_example_builds_links_and_writes_the_modes(tmp_path, capsys):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("example_bobo_rods", ROOT / "runs" / "example_bobo_rods.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    lin = example.main(["--body", "3d", "--out", str(tmp_path)])
+    text = capsys.readouterr().out
+    assert lin.free == [f"body[{j}]" for j in range(1, 6)]
+    rows = (tmp_path / "modes.csv").read_text().splitlines()
+    assert rows[0].startswith("label,frequency_Hz") and any("axle1 electrical" in r for r in rows)
+    for line in text.splitlines()[:2]:  # the example's own comparison with the hand-built matrices
+        dev_hz = float(line.split("matrices ")[1].split(" Hz")[0])
+        assert dev_hz < 1e-6
