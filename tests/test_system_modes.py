@@ -10,7 +10,8 @@ import pytest
 import exudyn as exu
 import exudyn.solver  # noqa: F401
 from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, NodePointGround, NodeRigidBodyRxyz,
-                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper, ObjectMass1D,
+                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
+                                  ObjectConnectorCoordinateSpringDamperExt, ObjectMass1D,
                                   ObjectRigidBody)
 
 from models import load_config
@@ -34,9 +35,10 @@ def axles(extra=()):
     return [load_config(ROOT / "runs" / "base.toml", [f"track.V={V}", *extra, *o]) for o in DIFFER]
 
 
-def user_bobo(params, body="1d", bogies="1d", gear="reduced", motor="charges", constrain=False):
+def user_bobo(params, body="1d", bogies="1d", gear="reduced", motor="charges", constrain=False, rods="plain"):
     """The user's Bo'Bo': a car body (a Node1D mass or a 3D rigid body, free or with its other five
-    coordinates held by constraints), two bogie frames on traction rods, four drives on their bogies."""
+    coordinates held by constraints), two bogie frames on traction rods, four drives on their bogies.
+    ``rods="ext"``: each rod an ``…SpringDamperExt`` of stiffness k/4 on 2·x_j − 2·x_c (the same rod)."""
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     ground = mbs.AddNode(NodePointGround(name="ground"))
@@ -68,9 +70,13 @@ def user_bobo(params, body="1d", bogies="1d", gear="reduced", motor="charges", c
     for j, (m, k, c) in enumerate(zip(M_BOGIES, K_RODS, C_RODS)):
         node = part(f"bogie{j + 1}", m, bogies)
         frames.append(node)
-        mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=[
-            m_body, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[0], coordinate=0))], stiffness=k, damping=c,
-            name=f"rod{j + 1}"))
+        markers = [m_body, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[0], coordinate=0))]
+        if rods == "ext":
+            mbs.AddObject(ObjectConnectorCoordinateSpringDamperExt(markerNumbers=markers, stiffness=k / 4,
+                                                                   damping=c / 4, factor0=2.0, factor1=2.0))
+        else:
+            mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=markers, stiffness=k, damping=c,
+                                                                name=f"rod{j + 1}"))
     drives = []
     for i, (p, b) in enumerate(zip(params, BOGIE_OF)):
         node, coord = frames[b]
@@ -138,6 +144,21 @@ def test_a_users_bobo_with_bogies_on_rods_equals_the_hand_built_blocks(include_c
         assert sum(x == f"axle{k} electrical" for x in labels) == 1
         assert sum(x == f"axle{k} electromechanical" for x in labels) == 1
     assert sum("axle-antisymmetric" in x for x in labels) == 4
+
+
+def test_the_users_own_ext_connector_is_differentiated_numerically():
+    """Rods as ``…SpringDamperExt`` with factors 2 in the constraint gear form (for which settings_for sets
+    nothing): Exudyn's analytic Jacobian would see k/4; linearize gives the rods' k."""
+    params = axles()
+    SC, mbs, drives = user_bobo(params, gear="constraint", rods="ext")
+    lin = linearize(mbs, drives)
+    o = _order(lin)[-3:]  # the bogies and the body (the gear's own node sits in the drives' coordinates)
+    ref = reference(params, True)
+    assert np.max(np.abs(lin.K[np.ix_(o, o)] - ref[1][-3:, -3:])) <= 1e-6 * max(K_RODS)
+    _assert_same(lin, ref, params)
+    M, K, D = mbs.ComputeLinearizedSystem()  # Exudyn's default settings: the rods' factors ignored
+    i = mbs.GetNodeODE2Index(mbs.GetNodeNumber("bogie1"))
+    assert abs(K[i, i] - K_RODS[0] / 4) < 1e-6 * K_RODS[0]
 
 
 @pytest.mark.parametrize("body, bogies, constrain, gear, motor", [

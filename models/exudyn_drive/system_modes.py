@@ -89,9 +89,8 @@ def linearize(mbs, drives, include_creep=True, electrical=True, at="initial", dr
     rotations of a rigid car body); each gives a double zero eigenvalue otherwise."""
     drives = _check(mbs, drives, electrical, at)
     ss = settings_for(drives)
-    # Exudyn 1.13.6: the analytic Jacobian of an …SpringDamperExt ignores its factors; the drives' reduced
-    # gear or the user's own connector: numerical differentiation is right for both (and exact for linear ones)
-    ss.staticSolver.newton.numericalDifferentiation.forODE2Connectors = True
+    if _has_ext_connector(mbs):  # the drives' reduced gear or the user's own: numerical differentiation
+        ss.staticSolver.newton.numericalDifferentiation.forODE2Connectors = True
     M, K, D, C = _exudyn_matrices(mbs, drives, ss, include_creep, at)
     names, groups = _coordinate_names(mbs, drives, M.shape[0])
     keep = [i for i in range(M.shape[0]) if i not in _motor_coordinates(mbs, drives)]
@@ -117,6 +116,13 @@ def linearize(mbs, drives, include_creep=True, electrical=True, at="initial", dr
     return SystemLinearization(M=M, K=K, D=D, P=P, coordinates=[names[i] for i in keep], A=A_full, states=states,
                                mechanical_modes=mech, modes=modes, free=[names[i] for i in free],
                                electrical_drives=[d.name for d in electric])
+
+
+def _has_ext_connector(mbs):
+    """Whether the system holds an ``ObjectConnectorCoordinateSpringDamperExt``, whose analytic Jacobian
+    ignores its factors in Exudyn 1.13.6 (right only with numerical differentiation of connectors)."""
+    return any(str(mbs.GetObject(i).get("objectType", "")) == "ConnectorCoordinateSpringDamperExt"
+               for i in range(mbs.systemData.NumberOfObjects()))
 
 
 def _check(mbs, drives, electrical, at):
