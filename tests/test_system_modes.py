@@ -133,8 +133,10 @@ def test_a_users_bobo_with_bogies_on_rods_equals_the_hand_built_blocks(include_c
     ref = reference(params, include_creep)
     o = _order(lin)
     assert len(o) == lin.M.shape[0] == 19 and lin.free == []
-    for a, b in ((lin.M, ref[0]), (lin.K, ref[1]), (lin.D, ref[2])):
-        assert np.max(np.abs(a[np.ix_(o, o)] - b)) <= 1e-6 * np.max(np.abs(b))
+    for a, b in zip(lin.ordered([lin.coordinates[i] for i in o]), ref[:3]):
+        assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b))
+    with pytest.raises(ValueError, match="'bogie9' not among the coordinates"):
+        lin.ordered(["bogie1", "bogie9"])
     _assert_same(lin, ref, params)
     # the rods' modes are there (the package's own vehicle clamps the bogies): anti-phase √(k/m)-like
     f_rods = [m.frequency_Hz for m in lin.mechanical_modes if "bogie" in m.label and m.frequency_Hz > 0.1]

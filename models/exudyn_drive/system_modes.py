@@ -76,6 +76,16 @@ class SystemLinearization:
     free: list
     electrical_drives: list
 
+    def ordered(self, names):
+        """(M, K, D) on the coordinates ``names`` in that order (e.g. a hand-built matrix's order);
+        a name not among ``coordinates`` is refused, naming those there are."""
+        missing = [n for n in names if n not in self.coordinates]
+        if missing:
+            raise ValueError(f"ordered: {', '.join(map(repr, missing))} not among the coordinates "
+                             f"({', '.join(self.coordinates)})")
+        o = [self.coordinates.index(n) for n in names]
+        return tuple(X[np.ix_(o, o)] for X in (self.M, self.K, self.D))
+
 
 def linearize(mbs, drives, include_creep=True, electrical=True, at="initial", drop_free=True):
     """The mechanical and the coupled electromechanical modes of ``mbs`` with ``drives`` (a ``DriveItems``,
