@@ -195,15 +195,15 @@ def _node_size(data):
 
 def _coordinate_names(mbs, drives, size):
     """Each ODE2 coordinate's name (``<node name>`` or ``<node name>[j]``) and group (its drive's name for
-    the drive's inertias and contact, else the node's name)."""
+    the drive's inertias, ``<drive>.contact`` for its creep lag's coordinates, else the node's name)."""
     names, groups = [f"q{i}" for i in range(size)], [f"q{i}" for i in range(size)]
     owner = {}
     for d in drives:
         for part in _DRIVE_PARTS + ("creep",):
             node = d.nodes.get(part)
             if node is not None:
-                coords = [d.wheel_coordinates.get(part, 0)] if part in ("wheel_l", "wheel_r") else None
-                owner[(int(node), None if coords is None else coords[0])] = d.name
+                coord = d.wheel_coordinates.get(part, 0) if part in ("wheel_l", "wheel_r") else None
+                owner[(int(node), coord)] = d.name + (".contact" if part == "creep" else "")
     for i in range(mbs.systemData.NumberOfNodes()):
         data = mbs.GetNode(i)
         n = _node_size(data)
@@ -287,8 +287,9 @@ def _modes(A, P, M, K, groups, drives, electric, rows, mechanical=None):
         q, v = P @ vec[:m, j], P @ vec[m:2 * m, j]
         energy = 0.5 * np.diag(M) * np.abs(v) ** 2 + 0.5 * np.abs(np.diag(K)) * np.abs(q) ** 2
         shares = {}
-        for g, e in zip(groups, energy):
-            shares[g] = shares.get(g, 0.0) + float(e)
+        for g, e in zip(groups, energy):  # the creep lag's coordinates (torques as velocities) have no energy
+            if not g.endswith(".contact"):
+                shares[g] = shares.get(g, 0.0) + float(e)
         for k, d in enumerate(electric):
             dI = vec[2 * m + 4 * k:2 * m + 4 * k + 4, j]
             L = np.array(d.params.motor.inductance_matrix())
