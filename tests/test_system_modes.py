@@ -219,20 +219,21 @@ def test_foc_drives_are_refused_for_the_electrical_part_and_give_mechanical_mode
         linearize(mbs, drives)
     lin = linearize(mbs, drives, electrical=False)
     assert lin.electrical_drives == [] and lin.A.shape[0] == 2 * 19
-    _, f_ref = None, _nonzero(frequencies(reference(params, True)[:3]))
+    f_ref = _nonzero(frequencies(reference(params, True)[:3]))
     assert np.max(np.abs(_of(lin.modes)[:, 0] - f_ref[:, 0])) < 1e-6
 
 
 def test_bad_input_is_refused_by_name():
     params = axles()
     SC, mbs, drives = user_bobo(params)
-    SC2, other, drives2 = user_bobo(params[:1] * 4)
     with pytest.raises(ValueError, match="at='now'.*initial, current"):
         linearize(mbs, drives, at="now")
     with pytest.raises(ValueError, match="drives holds a str"):
         linearize(mbs, ["axle1"])
     with pytest.raises(ValueError, match="drives=\\[\\]"):
         linearize(mbs, [])
+    with pytest.raises(ValueError, match="also holds the drives axle3, axle4, not given"):
+        linearize(mbs, drives[:2])
     mbs3 = exu.SystemContainer().AddSystem()
     with pytest.raises(ValueError, match="'axle1' is not a drive of this system"):
         linearize(mbs3, drives)

@@ -157,6 +157,10 @@ def _check(mbs, drives, electrical, at):
             raise ValueError(f"linearize: drive {d.name!r} is under FOC (supply.kind = 'foc'): the synchronous-frame "
                              f"motor here is the line-fed one; pass electrical=False for the mechanical modes, or "
                              f"see models.analysis.stability.modes(params) for the controlled drive's sampled model")
+    missing = sorted(known - {d.name for d in drives})
+    if missing:
+        raise ValueError(f"linearize: the system also holds the drives {', '.join(missing)}, not given: pass every "
+                         f"drive of the system (each drive's motor coordinates must come out of the mechanics)")
     if not mbs.systemIsConsistent:
         raise ValueError("linearize: the system is not assembled; call mbs.Assemble() first")
     return drives
