@@ -89,7 +89,7 @@ class SystemLinearization:
 
 def linearize(mbs, drives, include_creep=True, electrical=True, at="initial", drop_free=True):
     """The mechanical and the coupled electromechanical modes of ``mbs`` with ``drives`` (a ``DriveItems``,
-    a list of them, or a ``VehicleItems``): a :class:`SystemLinearization`.
+    a list of them, or a ``VehicleItems``; every drive of the system): a :class:`SystemLinearization`.
 
     ``include_creep``: keep the wheel–rail contact in the linearization (its slopes damp the wheels and
     couple them to the vehicle coordinate), else switch every drive's contact off for it. ``electrical``:
