@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .parameters import ConfigError, DriveParameters
+from .parameters.errors import check_flag
 from .results import run_steps
 from .timeseries import COLUMNS
 
@@ -252,6 +253,7 @@ def check_size(params, solver=None, allow_large=False, stream_dir=None):
     """Refuse a run whose estimated time or time-series size exceeds the documented limits (unless
     ``allow_large``) or the machine's memory (always, unless the reference solver can stream it to
     ``stream_dir``). Returns (steps, rows, bytes, seconds, stream)."""
+    check_flag("check_size", "allow_large", allow_large)
     solver = solver or params.simulation.solver
     sim = params.simulation
     n_steps, rows, nbytes, seconds = estimate(params, solver)
@@ -332,6 +334,25 @@ def _twist_flags(params, solver, lam, where, axle_Hz, found) -> dict:
     return flags
 
 
+def _same(a, b) -> bool:
+    return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
+
+
+def _ignored_control(params) -> list:
+    """A warning where ``[control]`` differs from its defaults but the line supply ignores it."""
+    if params.foc:
+        return []
+    from .parameters import section_keys
+    default = type(params.control)()
+    changed = [k for k in section_keys(type(params.control))  # the TOML keys (the wheel radius is derived)
+               if not _same(getattr(params.control, k), getattr(default, k))]
+    if not changed:
+        return []
+    return [f"[control] {', '.join('control.' + k for k in changed[:6])}{', ...' if len(changed) > 6 else ''} "
+            f"set, but supply.kind = \"line\": the traction control acts only under the inverter (supply.kind = "
+            f"\"foc\"), so these are ignored in this run"]
+
+
 def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True) -> RunCheck:
     """Check a run before it starts. Refuses (``ConfigError``) an h outside RK4's stability region for a
     stable mode, and a run beyond the size limits; warns (:class:`DriveWarning`) where a mechanical mode
@@ -385,6 +406,7 @@ def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True
         if value is not None and not lo <= value <= hi:
             found.append(f"{section}.{key} = {value!r} is outside the plausible range {lo:g} to {hi:g} of a railway "
                          f"wheelset drive (docs/parameters.md); the run goes on")
+    found += _ignored_control(params)
     if emit:
         for text in found:
             warnings.warn(text, DriveWarning, stacklevel=3)

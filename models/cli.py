@@ -251,7 +251,7 @@ def cmd_detect(args) -> int:
         extra["model_modes"] = [{"mode": n, "frequency_Hz": f, "growth_rate_1_per_s": g} for n, f, g in mech]
     if args.band:
         band = dt.parse_band(args.band)
-    t, i_alpha, i_beta, omega = dt.read_signals(args.signals)
+    t, i_alpha, i_beta, omega = dt.read_signals(args.signals, allow_large=args.allow_large)
     window = {} if args.window is None else {"window_s": args.window}
     det = dt.detect(t, i_alpha, i_beta, omega, band=band, source=str(args.signals), **window)
     dt.write_detection(out_dir, det, extra={"input": str(args.signals), **extra})
@@ -468,6 +468,8 @@ def _add_detect(sub) -> None:
     p.add_argument("--window", metavar="S", type=float,
                    help="analysis window in s (default 0.25; it must hold 2 periods of the band's LO)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty output folder")
+    p.add_argument("--allow-large", action="store_true",
+                   help="read a signal file above 200 MB (it is read whole into memory, about 10x its size)")
     p.set_defaults(func=cmd_detect)
 
 

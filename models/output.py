@@ -100,6 +100,9 @@ def prepare_out(out_dir: Path, force: bool, inputs=(), what: str = "--out") -> N
     """Refuse an output folder that cannot be written, one that holds an input file (always), or one with
     anything in it unless ``force``. Called by every command that writes, before any work."""
     out_dir = Path(out_dir)
+    if out_dir.is_symlink() and not out_dir.exists():
+        raise ConfigError(f"{what} {str(out_dir)!r} is a symbolic link to {os.readlink(out_dir)!r}, which does not "
+                          f"exist: create the target folder, remove the link, or give another folder")
     check_writable(out_dir, what)
     check_inputs_outside(out_dir, inputs, what)
     if out_dir.exists() and not out_dir.is_dir():

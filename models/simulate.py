@@ -46,8 +46,9 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     if solver is not None and not isinstance(solver, str):
         raise ConfigTypeError(f"simulate(solver={solver!r}): must be a str, one of {', '.join(SOLVERS)}, or None "
                               f"(simulation.solver)")
-    if not isinstance(progress, bool):
-        raise ConfigTypeError(f"simulate(progress={progress!r}): must be True or False")
+    for flag, value in (("progress", progress), ("allow_large", allow_large)):
+        if not isinstance(value, bool):
+            raise ConfigTypeError(f"simulate({flag}={value!r:.60}): a {type(value).__name__}; must be True or False")
     if timeseries_path is not None and not isinstance(timeseries_path, (str, os.PathLike)):
         raise ConfigTypeError(f"simulate(timeseries_path={timeseries_path!r}): must be a str or pathlib.Path, or None")
     solver = solver or params.simulation.solver

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import tomllib
 import warnings
@@ -22,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import (G_ACCEL, SOLVERS, ConfigError, DriveParameters, Wheelset, from_dict, layered, load_config,
+from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DriveParameters, Wheelset, from_dict, layered, load_config,
                          parse_override, read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
@@ -308,6 +309,10 @@ def _toml_keys(text, skip=()):
     return keys, lines
 
 
+MAX_AXLES_PER_BOGIE = 4  # Do', the longest bogie built (four-axle bogies of heavy freight locomotives)
+MAX_DRIVEN_AXLES = 16    # two-section heavy-haul locomotives (e.g. 2 × Co'Co') with room; one compiled vehicle
+
+
 def parse_arrangement(value):
     """Axles per bogie of ``"Bo'Bo'"``, ``"Co'Co'"``, any ``Bo'`` / ``Co'`` / ``Do'`` sequence, or a list of ints."""
     allowed = (f"{', '.join(repr(a) for a in ARRANGEMENTS)}, another sequence of Bo' / Co' / Do' bogies, or a "
@@ -317,13 +322,22 @@ def parse_arrangement(value):
             return ARRANGEMENTS[value]
         parts = re.findall(r"([BCD])o'", value)
         if parts and "".join(p + "o'" for p in parts) == value.replace(" ", ""):
-            return tuple({"B": 2, "C": 3, "D": 4}[p] for p in parts)
-        raise ConfigError(f"locomotive.arrangement = {value!r}: unknown; allowed: {allowed}")
+            return _within_limits(tuple({"B": 2, "C": 3, "D": 4}[p] for p in parts), value)
+        raise ConfigError(f"locomotive.arrangement = {value!r:.80}: unknown; allowed: {allowed}")
     if isinstance(value, (list, tuple)) and all(isinstance(n, int) and not isinstance(n, bool) for n in value):
         if not value or any(n < 1 for n in value) or sum(value) == 0:
-            raise ConfigError(f"locomotive.arrangement = {list(value)!r}: zero axles; allowed: {allowed}")
-        return tuple(value)
-    raise ConfigError(f"locomotive.arrangement = {value!r}: allowed: {allowed}")
+            raise ConfigError(f"locomotive.arrangement = {list(value)!r:.80}: zero axles; allowed: {allowed}")
+        return _within_limits(tuple(value), value)
+    raise ConfigError(f"locomotive.arrangement = {value!r:.80}: allowed: {allowed}")
+
+
+def _within_limits(bogies, value):
+    """Refuse an arrangement beyond :data:`MAX_AXLES_PER_BOGIE` / :data:`MAX_DRIVEN_AXLES` before any compile."""
+    if max(bogies) > MAX_AXLES_PER_BOGIE or sum(bogies) > MAX_DRIVEN_AXLES:
+        raise ConfigError(f"locomotive.arrangement = {value!r:.80}: {sum(bogies)} axles, at most {max(bogies)} on a "
+                          f"bogie; allowed: 1..{MAX_AXLES_PER_BOGIE} axles per bogie and 1..{MAX_DRIVEN_AXLES} driven "
+                          f"axles in one vehicle (a longer train: several vehicles, or the [trailing] load)")
+    return bogies
 
 
 def _merge(base, over, where):
@@ -389,11 +403,18 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
     bogies = parse_arrangement(loco["arrangement"])
     n = sum(bogies)
     per_axle = [{} for _ in range(n)]
+    seen = {}
     for j, table in enumerate(axle_tables):
+        if not isinstance(table, dict):
+            raise ConfigError(f"[[axle]] #{j + 1} = {table!r:.60}: must be a table with index = 1..{n} and section keys")
         table = dict(table)
         idx = table.pop("index", None)
         if not isinstance(idx, int) or isinstance(idx, bool) or not 1 <= idx <= n:
             raise ConfigError(f"[[axle]] #{j + 1}: index = {idx!r}: must be an axle number 1..{n} (front first)")
+        if idx in seen:
+            raise ConfigError(f"[[axle]] #{j + 1}: index = {idx} is given twice (also [[axle]] #{seen[idx]}); give "
+                              f"each axle's differences in one [[axle]] table")
+        seen[idx] = j + 1
         per_axle[idx - 1] = _merge(per_axle[idx - 1], table, f"[[axle]] index = {idx}")
     kwargs = {k: v for k, v in loco.items() if k != "arrangement"}
     kwargs.update({"trailing_" + k: v for k, v in trailing.items()})
@@ -482,13 +503,23 @@ def read_vehicle_toml(path, _seen=()) -> dict:
 
 
 def load_vehicle_config(path, overrides=()) -> VehicleParameters:
+    """The vehicle config at ``path`` (``[locomotive]`` + ``[[axle]]``, or ``extends`` of one), with ``--set``
+    style ``overrides``."""
+    _check_path(path, "load_vehicle_config")
     return vehicle_from_dict(read_vehicle_toml(path), overrides)
+
+
+def _check_path(path, where):
+    if not isinstance(path, (str, os.PathLike)):
+        raise ConfigTypeError(f"{where}(path={path!r:.60}): a {type(path).__name__}; must be a str or pathlib.Path "
+                              f"of a TOML file")
 
 
 def load_drive_or_vehicle(path, overrides=()) -> DriveParameters | VehicleParameters:
     """A vehicle config's ``VehicleParameters`` (``[locomotive]`` + ``[[axle]]``, or ``extends`` of one), or
     else a drive config's ``DriveParameters`` (``load_config``, which also gives the message for a file that
     is not valid TOML)."""
+    _check_path(path, "load_drive_or_vehicle")
     try:
         data = tomllib.loads(read_input_file(Path(path)).decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError):

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .paper import run_paper
+from .paper import run_paper, short_t_k_note
 
 #: The model variants: (name, what it changes, overrides applied on top of the base config).
 MODEL_VARIANTS = (
-    ("paper-literal", "the base config as given (line supply, equal wheels, instantaneous creep law)", {}),
+    ("paper-literal", "the base config as given", {}),  # described from the config: base_description
     ("FOC", "inverter with field-oriented control, T_s = 0.5 ms; the speed PI holds the wheels at the base "
             "creep (rim speed (1 + s0)·V), anti-slip off (runs/foc.toml)",
      {"supply": {"kind": "foc", "T_s": 5e-4},
@@ -25,6 +25,19 @@ MODEL_VARIANTS = (
     ("regularized", "the laws linear through zero creep below s_r = 0.0025 (Polach's initial slope)",
      {"track": {"creep_regularization": 0.0025}}),
 )
+
+
+def base_description(params) -> str:
+    """What the base config is, from the config itself (a FOC or asymmetric base is not "line supply, equal
+    wheels"): the supply, the wheels, the creep law's lag."""
+    supply = (f"inverter with field-oriented control, T_s = {params.supply.T_s * 1e3:g} ms" if params.foc
+              else "line supply")
+    d = params.drivetrain
+    wheels = "equal wheels" if params.symmetric_wheels and d.I_kr in (None, d.I_kl) else "unequal wheels"
+    t = params.track
+    lag = ("instantaneous creep law" if t.relaxation_length == 0 else
+           f"creep relaxation, L = {t.relaxation_length * 1e3:g} mm ({t.relaxation})")
+    return f"the base config as given ({supply}, {wheels}, {lag})"
 
 
 def _resolve(base, name, overrides):
@@ -42,7 +55,8 @@ def run_matrix(params, out_dir: Path, solver, jobs, progress=True, variants=None
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     results, failures = {}, {}
-    chosen = [v for v in MODEL_VARIANTS if variants is None or v[0] in variants]
+    chosen = [(name, base_description(params) if name == "paper-literal" else what, over)
+              for name, what, over in MODEL_VARIANTS if variants is None or name in variants]
     for name, what, overrides in chosen:
         if progress:
             print(f"paper --matrix: {name}", flush=True)
@@ -55,11 +69,11 @@ def run_matrix(params, out_dir: Path, solver, jobs, progress=True, variants=None
         except Exception as exc:  # one variant's failure is recorded; the others still run
             failures[name] = [f"{type(exc).__name__}: {exc}"]
             results[name] = []
-    _write(out_dir, chosen, results, failures)
+    _write(out_dir, chosen, results, failures, short_t_k_note(params))
     return results, failures
 
 
-def _write(out_dir, chosen, results, failures):
+def _write(out_dir, chosen, results, failures, note=None):
     claims = []
     for name, _, _ in chosen:
         for claim, _, _ in results.get(name, []):
@@ -70,7 +84,7 @@ def _write(out_dir, chosen, results, failures):
              "per model variant; each variant's full report is in its folder. Each cell gives the verdict and, in "
              "brackets, the quantity it was judged on: an amplitude claim on the saturated limit-cycle amplitude "
              "(the twist at t_k, a transient, is only the paper's reading, in the numbers below), a stability claim "
-             "on the sign of the axle mode's eigenvalue.", "",
+             "on the sign of the axle mode's eigenvalue.", ""] + ([f"**Note:** {note}.", ""] if note else []) + [
              "| model variant | what it changes |", "|---|---|"]
     lines += [f"| {name} | {what} |" for name, what, _ in chosen]
     lines += ["", "| claim | " + " | ".join(n for n, _, _ in chosen) + " |",

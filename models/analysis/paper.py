@@ -86,6 +86,19 @@ def analyse(outcome, params):
 
 #: How long each variant runs from its operating point for its saturated limit cycle [s].
 SATURATION_T_END = 6.0
+PAPER_T_K = 1.0  # s, the paper's run length t_k (Figs. 4-5, Table 3)
+
+
+def short_t_k_note(params):
+    """The note a study run shorter than the paper's t_k carries (None at t_k >= 1 s): the claims judged over
+    t_k (the energy, the paper's readings at t_k, the growth factor without eigenvalues) then speak of a shorter
+    transient. The eigenvalue and limit-cycle claims do not depend on t_k (their runs are the package's own)."""
+    t_k = params.simulation.t_end
+    if t_k >= PAPER_T_K:
+        return None
+    return (f"t_k = simulation.t_end = {t_k:g} s is shorter than the paper's {PAPER_T_K:g} s: the claims judged over "
+            f"t_k (the energy E_el over t_k, the twist and growth at t_k) speak of a shorter start transient and are "
+            f"not comparable with the paper's; the eigenvalue and limit-cycle verdicts do not depend on t_k")
 
 
 def saturation_run(params, t_k, t_end=SATURATION_T_END):
@@ -536,7 +549,8 @@ def write_report(out_dir: Path, params, solver, rows, table, claim_list, failure
         lines += ["## Failed variants", ""]
         lines += [f"- **{name}**: {err.splitlines()[0]}" for name, err in failures]
         lines += [""]
-    lines += ["## The paper's claims", "",
+    note = short_t_k_note(params)
+    lines += ["## The paper's claims", ""] + ([f"**Note:** {note}.", ""] if note else []) + [
               "Each claim is judged on the quantity it speaks of: an amplitude claim on the saturated limit-cycle "
               "amplitude (the figures of merit below; the twist at t_k, a transient still growing, is given as the "
               "paper's reading), a stability claim on the sign of the axle mode's eigenvalue at the operating point "
@@ -758,6 +772,11 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     from .study import run_variants
 
     t0 = time.perf_counter()
+    note = short_t_k_note(params)
+    if note:
+        import warnings
+        from ..checks import DriveWarning
+        warnings.warn(note, DriveWarning, stacklevel=2)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "variants").mkdir(exist_ok=True)
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..adhesion import law_dmu
 from ..parameters import ConfigError
+from ..parameters.errors import check_flag
 from ..steady_state import (STATE_NAMES, NoOperatingPoint, OperatingPoint, SyncFrameModel, bisect, creep_damping,
                             foc_operating_point, foc_operating_point_with_notes, operating_point,
                             operating_point_rating)
@@ -284,6 +285,7 @@ SECONDS_PER_MAP_POINT = 2.0e-3  # measured: operating point + 11×11 eigenvalues
 def check_map_size(axes_or_counts, allow_large=False):
     """Refuse a map of more than ``MAX_MAP_POINTS`` points (or ``MAX_MAP_SECONDS`` estimated) unless
     ``allow_large``. ``axes_or_counts``: the (keys, values) axes or their point counts."""
+    check_flag("check_map_size", "allow_large", allow_large)
     counts = [c if isinstance(c, int) else len(c[1]) for c in axes_or_counts]
     n = int(np.prod(counts)) if counts else 0
     seconds = n * SECONDS_PER_MAP_POINT

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from ..output import atomic_write, is_empty_folder, json_safe
 from ..parameters import ConfigError
+from ..parameters.errors import check_flag
 from .ranges import parse_range, resolve_name
 
 #: Documented limits (docs/hardening.md); beyond them a sweep needs ``allow_large`` (``--allow-large``).
@@ -72,6 +73,7 @@ def check_sweep_size(base, param_specs, jobs=1, allow_large=False, solver=None):
     """Refuse a sweep beyond the documented limits (``MAX_VARIANTS``, ``MAX_SWEEP_SECONDS`` estimated)
     unless ``allow_large``, and beyond the machine's memory always. Returns (variants, seconds)."""
     from ..checks import _fmt_bytes, _fmt_seconds, estimate, memory_available
+    check_flag("check_sweep_size", "allow_large", allow_large)
     n = count_variants(param_specs)
     per_run = estimate(base, solver)[3]
     seconds = n * per_run / max(1, jobs)

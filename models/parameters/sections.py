@@ -166,7 +166,11 @@ class Initial(_Section):
     """Initial state (issue 2): all angles 0 except φ3 = +twist0/2, φ4 = −twist0/2; rotor and pinion
     at synchronous speed ω_e/p; wheels at χ·ω_e/p; all currents 0."""
 
-    twist0: float = param(1.0e-4, "rad", "initial wheel-to-wheel twist φ3 − φ4 that seeds the axle mode: assumed")
+    twist0: float = param(
+        1.0e-4, "rad", "initial wheel-to-wheel twist φ3 − φ4 that seeds the axle mode: assumed. At most 0.1 rad: a "
+        "solid steel axle (G = 81 GPa, r = 0.08 m, 1.5 m between the wheels) yields in shear (≈ 300 MPa) at ≈ 0.07 rad",
+        ge=(-0.1, "the initial twist must lie within ±0.1 rad (an axle yields in shear near 0.07 rad)"),
+        le=(0.1, "the initial twist must lie within ±0.1 rad (an axle yields in shear near 0.07 rad)"))
     currents: str = param(
         "zero", "–", "\"zero\": the motor is switched on to the line at t = 0 (a direct-on-line transient); "
         "\"steady-state\": the currents start at the equivalent-circuit steady state of the initial (synchronous) "

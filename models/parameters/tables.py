@@ -96,6 +96,9 @@ def _motor_from_nameplate(plate_table, motor_table):
         raise ConfigError(str(exc)) from None
 
 
+VEHICLE_ONLY_SECTIONS = ("locomotive", "axle", "trailing")  # models/vehicle.py reads these
+
+
 def build_sections(data: dict) -> dict:
     """The checked section objects of ``{section: {key: value}}`` (the sections given only). A
     ``[nameplate]`` table gives the ``motor`` (derived) and the ``nameplate`` it came from."""
@@ -104,6 +107,10 @@ def build_sections(data: dict) -> dict:
         if name == NAMEPLATE:
             sections["motor"], sections[NAMEPLATE] = _motor_from_nameplate(values, data.get("motor"))
             continue
+        if name in VEHICLE_ONLY_SECTIONS:
+            raise ConfigError(f"[{name}] is a section of a vehicle config (a locomotive of several drives); this "
+                              f"command takes one drive's config. A vehicle config runs with `wheelset-drive simulate`, "
+                              f"`effort` or `runup` (docs/vehicle.md)")
         if name not in SECTIONS:
             raise ConfigError(unknown("section", f"[{name}]", [f"[{s}]" for s in (*SECTIONS, NAMEPLATE)]))
         if name == "motor" and NAMEPLATE in data:

@@ -63,7 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...parameters import ConfigError
+from ...parameters import ConfigError, ConfigTypeError
 from .report import ChannelResult, Confidence, Detection, Spectrogram, json_clean
 from .signals import CHANNELS, as_signals, check_time, demodulate, supply_phase
 from .spectral import allowed_cells, detrended_frames, edge, noise_floor, stft, subtract_lines, supply_frequency, supply_lines, \
@@ -115,7 +115,7 @@ class Settings:
         """The settings on the record ``t`` [s] of sample rate ``fs`` [Hz]; refuses a band the record cannot
         resolve and a record shorter than 4 windows (:class:`models.ConfigError`)."""
         duration = t[-1] - t[0]
-        lo, hi = (float(band[0]), float(band[1]))
+        lo, hi = _band_pair(band)
         if not (math.isfinite(window_s) and window_s > 0):
             raise ConfigError(f"window {window_s!r} s: the analysis window must be a positive number of seconds")
         if not (0.0 <= lo < hi):
@@ -180,6 +180,10 @@ def detect(t, i_alpha, i_beta, omega=None, band=(20.0, 400.0), *, window_s=0.25,
     source                    –     –         name used in error messages (the file)
     ========================  ====  ========  ==============================================================
     """
+    _band_pair(band)  # the arguments' types before any work on the record
+    if channels is not None and (isinstance(channels, (str, bytes)) or not hasattr(channels, "__iter__")):
+        raise ConfigTypeError(f"detect(channels={channels!r:.60}): a {type(channels).__name__}; must be a list of "
+                              f"channel names from {', '.join(CHANNELS)}, or None (all)")
     t, i_alpha, i_beta, omega = as_signals(t, i_alpha, i_beta, omega, source)
     fs = 1.0 / check_time(t, source)
     s = Settings.for_record(t, fs, band, window_s=window_s, hop_fraction=hop_fraction, zero_pad=zero_pad,
@@ -677,6 +681,16 @@ def band_from_config(params, margin=0.2):
         raise ConfigError("the config's drivetrain has no oscillatory mechanical mode to set the band from")
     fs_ = [m[1] for m in mech]
     return ((1.0 - margin) * min(fs_), (1.0 + margin) * max(fs_)), mech
+
+
+def _band_pair(band):
+    """``band`` given to :func:`detect` as a pair of numbers [Hz] → (lo, hi); a string or anything else refused."""
+    if (isinstance(band, (str, bytes)) or not hasattr(band, "__len__") or len(band) != 2
+            or not all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) for v in band)):
+        hint = " (for \"LO:HI\" text use parse_band)" if isinstance(band, str) else ""
+        raise ConfigTypeError(f"detect(band={band!r:.60}): a {type(band).__name__}; must be a pair of numbers "
+                              f"(lo, hi) in Hz, e.g. (20.0, 400.0){hint}")
+    return float(band[0]), float(band[1])
 
 
 def parse_band(text):

@@ -38,11 +38,13 @@ The supply's phase over time (:func:`supply_phase`)
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
-from ...parameters import ConfigError
+from ...parameters import ConfigError, ConfigTypeError
+from ...parameters.errors import check_flag
 
 PHASE_COLUMNS = ("i_a", "i_b", "i_c")
 ALPHA_BETA_COLUMNS = ("i_s_alpha", "i_s_beta")
@@ -50,6 +52,9 @@ SPEED_COLUMN = "omega_motor"
 #: the time column must lie on a uniform grid to this fraction of the step
 GRID_TOLERANCE = 0.01
 MIN_SAMPLES = 64
+#: the largest signal CSV read without ``allow_large`` [bytes]: a 60-s simulated record at the default output
+#: step is about 60 MB; the reader holds ~10× the file in memory
+MAX_SIGNAL_BYTES = 200_000_000
 CHANNELS = ("stator_current_magnitude", "stator_current_angle", "rotor_speed")
 
 
@@ -72,11 +77,29 @@ _LAYOUTS = ("(a) t, i_a, i_b, i_c [s, A] or (b) t, i_s_alpha, i_s_beta [s, A] (t
             "either optionally with omega_motor [rad/s]; further columns are ignored")
 
 
-def read_signals(path):
+def _check_size(path, name, allow_large):
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise ConfigError(f"signal file {name!r} cannot be read: {exc.strerror}") from None
+    if size > MAX_SIGNAL_BYTES and not allow_large:
+        raise ConfigError(f"{name}: {size / 1e6:.0f} MB; above the limit of {MAX_SIGNAL_BYTES / 1e6:.0f} MB for a "
+                          f"signal file (it is read whole, about 10× its size in memory: ~{10 * size / 1e9:.1f} GB "
+                          f"here, and a 400 MB file took 2.5 min); cut the record to the time of interest, or pass "
+                          f"--allow-large (allow_large=True)")
+
+
+def read_signals(path, allow_large=False):
     """Read a signal CSV (layouts in the module docstring) → ``(t, i_alpha, i_beta, omega or None)``.
-    Raises :class:`models.ConfigError` naming the file, the column or row, and what is allowed."""
+    Raises :class:`models.ConfigError` naming the file, the column or row, and what is allowed. A file above
+    :data:`MAX_SIGNAL_BYTES` is refused unless ``allow_large`` (it is read whole into memory, ~10× its size)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ConfigTypeError(f"read_signals(path={path!r:.60}): a {type(path).__name__}; must be a str or "
+                              f"pathlib.Path of a CSV file")
+    check_flag("read_signals", "allow_large", allow_large)
     path = Path(path)
     name = str(path)
+    _check_size(path, name, allow_large)
     header, index, currents = _read_header(path, name)
     wanted = ("t",) + currents + ((SPEED_COLUMN,) if SPEED_COLUMN in index else ())
     cols = [index[c] for c in wanted]
@@ -126,7 +149,7 @@ def _read_header(path, name):
     if "\x00" in header_line or not header_line.strip():
         raise ConfigError(f"{name}: not a CSV file (empty or binary first line); expected a header row {_LAYOUTS}")
     header = [h.strip().strip('"').lstrip("#").strip() for h in header_line.strip().split(",")]
-    if len(header) < 3:
+    if len(header) < 2:
         raise ConfigError(f"{name}: header {header_line.strip()[:60]!r} is not a comma-separated list of columns; "
                           f"expected {_LAYOUTS}")
     index = {h: j for j, h in enumerate(header)}
