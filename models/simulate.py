@@ -48,7 +48,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
                               f"(simulation.solver)")
     for flag, value in (("progress", progress), ("allow_large", allow_large)):
         if not isinstance(value, bool):
-            raise ConfigTypeError(f"simulate({flag}={value!r:.60}): a {type(value).__name__}; must be True or False")
+            raise ConfigTypeError(f"simulate({flag}={value!r:.60}): must be True or False (not a {type(value).__name__})")
     if timeseries_path is not None and not isinstance(timeseries_path, (str, os.PathLike)):
         raise ConfigTypeError(f"simulate(timeseries_path={timeseries_path!r}): must be a str or pathlib.Path, or None")
     solver = solver or params.simulation.solver

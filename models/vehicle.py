@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DriveParameters, Wheelset, from_dict, layered, load_config,
-                         parse_override, read_input_file)
+from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DriveParameters, Wheelset, from_dict,
+                         layered, load_config, parse_override, read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
 

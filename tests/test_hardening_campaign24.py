@@ -59,7 +59,7 @@ def test_a_megabyte_value_is_not_echoed_whole():
 
 def test_a_flag_that_is_not_a_bool_is_refused():
     p = load_config(_run("base.toml"), ["simulation.t_end=0.001"])
-    with pytest.raises(TypeError, match=r"simulate\(allow_large='no'\): a str; must be True or False"):
+    with pytest.raises(TypeError, match=r"simulate\(allow_large='no'\): must be True or False \(not a str\)"):
         simulate(p, allow_large="no", progress=False)
     with pytest.raises(TypeError, match="check_size"):
         check_run(p, allow_large=1)

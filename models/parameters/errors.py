@@ -37,4 +37,4 @@ def unknown(kind, name, allowed):
 def check_flag(where: str, name: str, value) -> None:
     """Refuse a flag argument that is not a bool (``allow_large='no'`` would otherwise read as true)."""
     if not isinstance(value, bool):
-        raise ConfigTypeError(f"{where}({name}={value!r:.60}): a {type(value).__name__}; must be True or False")
+        raise ConfigTypeError(f"{where}({name}={value!r:.60}): must be True or False (not a {type(value).__name__})")
