@@ -171,6 +171,48 @@ def test_the_observer_estimates_the_true_creep_torque(wet_patch_peak):
     assert err <= 0.03 * np.mean(lag[on]), (err, np.mean(lag[on]))
 
 
+def runup_wet_patch(scheme):
+    """runs/readhesion_runup_wet_patch.toml (the issue's run-up with the speed PI, its target above the patch)
+    under ``scheme`` (reference model), a row every T_s."""
+    p = load_config(RUNS / "readhesion_runup_wet_patch.toml", [f'control.readhesion="{scheme}"',
+                                                               "simulation.output_dt=5e-4"])
+    return p, simulate(p, "reference", progress=False).timeseries
+
+
+def patch_criteria(p, ts):
+    """The issue's wet-patch criteria worked out here: (mean μ used after the patch's first 0.5 s / mean peak μ
+    of Polach's wet law scanned at each sample's speed, the largest creep of either wheel on the whole patch /
+    the smallest peak creep there, the patch's rows, the peaks' rows, the scanned (s, μ) peaks)."""
+    t, x, V = (np.asarray(ts[c]) for c in ("t", "x_vehicle", "V"))
+    on = (x >= 4.0) & (x < 24.0)
+    keep = on & (t >= t[on][0] + 0.5)
+    rows = np.flatnonzero(on)[::100]
+    peaks = np.array([scan_peak(lambda s, v=V[i]: polach_mu(s, v, Q=Q_WHEEL, **POLACH_WET), n=4001) for i in rows])
+    used = (np.asarray(ts["T_creep_l"]) + np.asarray(ts["T_creep_r"])) / (R * 2 * Q_WHEEL)
+    late = keep[rows]
+    use = used[rows][late].mean() / peaks[late, 1].mean()
+    creep = np.maximum(np.asarray(ts["slip_l"]), np.asarray(ts["slip_r"]))[on].max() / peaks[:, 0].min()
+    return use, creep, on, rows, peaks
+
+
+def test_runup_wet_patch_the_rail_sets_the_torque_and_the_peak_search_uses_it():
+    """The issue's own wet patch (the run-up under the speed PI) with the PI's target above the patch: the rail,
+    not the demand, limits the torque there (the PI's command is the full demand while V < v_ref −
+    T_demand/kp_speed, the ramp is done, and the demand at the wheels exceeds the law's peak), and the
+    peak-seeking scheme meets the issue's criteria (>= 90 % of the peak μ after the patch's first 0.5 s, the creep
+    never above twice the peak's) and uses more of the adhesion than the threshold scheme."""
+    p, ts = runup_wet_patch("peak")
+    use, creep, on, rows, peaks = patch_criteria(p, ts)
+    c, t, V = p.control, np.asarray(ts["t"]), np.asarray(ts["V"])
+    assert V[on].max() < c.v_ref - c.T_demand / c.kp_speed, V[on].max()
+    assert t[on][0] > c.T_demand / c.ramp_rate
+    assert c.T_demand / CHI > R * 2 * Q_WHEEL * peaks[:, 1].max()
+    assert use >= 0.9, use
+    assert creep <= 2.0, creep
+    use_threshold, _, _, _, _ = patch_criteria(*runup_wet_patch("threshold"))
+    assert use > use_threshold, (use, use_threshold)
+
+
 @pytest.mark.parametrize("override, words", [
     (["control.vehicle_speed_signal=false"], "needs the creep, and so a vehicle-speed signal"),
     (["control.peak_creep_start=0.5"], "must be in [peak_creep_min, peak_creep_max]"),
