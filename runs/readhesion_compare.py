@@ -2,6 +2,7 @@
 re-adhesion"), on the wet patch and on a track where the adhesion peak moves (dry → wet → contaminated → dry).
 
     python runs/readhesion_compare.py [--out out/readhesion] [--force] [--only wet_patch|moving_peak|runup_wet_patch]
+                                       [--set section.key=value ...]
 
 Each scenario (runs/readhesion_<name>.toml) runs with ``control.readhesion = "threshold"`` and ``"peak"``; one
 figure per scenario compares them: the creep against the law's peak creep, the adhesion used against the law's
@@ -116,6 +117,8 @@ def main(argv=None):
     ap.add_argument("--out", default="out/readhesion", help="output folder (default out/readhesion)")
     ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     ap.add_argument("--only", choices=SCENARIOS, help="one scenario only")
+    ap.add_argument("--set", action="append", default=[], metavar="section.key=value",
+                    help='override a parameter of every run (TOML values, e.g. track.relaxation=\'"constant"\')')
     args = ap.parse_args(argv)
     out = Path(args.out)
     names = (args.only,) if args.only else SCENARIOS
@@ -124,7 +127,7 @@ def main(argv=None):
         toml = HERE / f"readhesion_{name}.toml"
         runs = {}
         for scheme in SCHEMES:
-            params = load_config(toml, [f'control.readhesion="{scheme}"'])
+            params = load_config(toml, args.set + [f'control.readhesion="{scheme}"'])
             result = simulate(params, progress=False)
             write_run(out / f"{name}_{scheme}", result)
             runs[scheme] = result.timeseries
@@ -133,7 +136,7 @@ def main(argv=None):
                 use, creep_ratio, used, peak = patch_use(result.timeseries, params, start, end)
                 print(f"{name}, {scheme}: patch [{start:g}, {end:g}) m: μ used {used:.4f} / peak {peak:.4f} = "
                       f"{use:.3f}; largest creep on the patch / peak creep = {creep_ratio:.2f}")
-        figure(runs, load_config(toml), out / f"{name}.png",
+        figure(runs, load_config(toml, args.set), out / f"{name}.png",
                f"readhesion_{name}: threshold anti-slip against peak-seeking re-adhesion")
         print(f"written: {out}/{name}.png")
 
