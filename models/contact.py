@@ -215,6 +215,20 @@ def _check_floor_steppable(params):
             f"relaxation_floor >= {need:.3g}, or a smaller h, or the implicit solver")
 
 
+def lag_unsteppable_from(params, t, V):
+    """The first time [s] at which the run's vehicle speed ``V`` [m/s] (over ``t``) took the slope-following
+    lag's fastest rate beyond what RK4 can step at h (see :func:`_check_floor_steppable`, which checks the
+    speeds known before the run), or None. A vehicle without a speed controller can run faster than any of
+    them; past that time the creep forces are numerically unstable, not physical."""
+    t_ = params.track
+    if (t_.relaxation != "slope" or t_.relaxation_length <= 0 or params.simulation.solver == "exudyn-implicit"
+            or len(V) == 0):
+        return None
+    V_limit = RK4_REAL_LIMIT * float(t_.relaxation_floor) * float(t_.relaxation_length) / float(params.simulation.h)
+    over = np.nonzero(np.abs(np.asarray(V, dtype=float)) > V_limit)[0]
+    return (float(t[over[0]]), V_limit) if over.size else None
+
+
 def contact_tables(params) -> ContactTables:
     """The contact of ``params`` packed for the compiled kernel."""
     wl = WheelLaws(params)

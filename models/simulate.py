@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 
 from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
 from .results import Progress, SimulationDiverged, SimulationResult
@@ -69,7 +70,29 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
         exc.result.extra.update(flags)
         raise
     result.extra.update(flags)
+    if is_drive:
+        _warn_lag_unsteppable(params, result)
     return result
+
+
+def _warn_lag_unsteppable(params, result):
+    """Warn (and record in the summary) where the vehicle ran faster than the slope lag can be stepped at."""
+    from .checks import DriveWarning
+    from .contact import lag_unsteppable_from
+    ts = result.timeseries
+    if ts is None or "V" not in ts.columns:
+        return
+    found = lag_unsteppable_from(params, ts["t"], ts["V"])
+    if found is None:
+        return
+    t_from, V_limit = found
+    result.extra["lag_unsteppable_from_s"] = t_from
+    warnings.warn(f"from t = {t_from:.4g} s the vehicle ran faster than V = {V_limit:.4g} m/s, where the "
+                  f"slope-following creep lag's fastest rate V/(relaxation_floor·relaxation_length) is more than RK4 "
+                  f"can step at simulation.h = {params.simulation.h:g} s: the creep forces after that time are "
+                  f"numerically unstable, not physical. Use a smaller h, a larger track.relaxation_floor, the "
+                  f"implicit solver, or a speed controller (control.v_ref bounds the speed before the run)",
+                  DriveWarning, stacklevel=3)
 
 
 def _simulate_drive(params, solver, progress, stream_to):

@@ -232,3 +232,28 @@ def test_a_vehicle_of_four_drives_runs_the_slope_form_as_the_reference_does():
     # and it is not the constant lag's run
     c = simulate_vehicle(bobo("true", "polach-dry", "polach-wet", 0.005), "reference")
     assert _max_rel(c.timeseries.data, r.timeseries.data, r.timeseries.columns) > 1e-3
+
+
+def test_a_vehicle_that_outruns_the_steppable_lag_is_warned_of_with_the_time():
+    """Without a speed controller the speed is not known before the run: the run warns from the first time
+    V exceeds RK4's limit 2.785·φ·L0/h (hand calculation: 2.785 × 0.05 × 5 mm / 0.1 ms = 6.9625 m/s)."""
+    import warnings
+
+    from models import load_config
+    from models.checks import DriveWarning
+    from models.contact import lag_unsteppable_from
+    from models.simulate import simulate
+    p = load_config("runs/readhesion_wet_patch.toml", [
+        "track.V=6.8", 'track.relaxation="slope"', "track.patches=[]", "vehicle.mass=2000.0",
+        "simulation.t_end=0.3", "simulation.h=1e-4"])
+    t_first, V_limit = lag_unsteppable_from(p, np.array([0.0, 1.0, 2.0]), np.array([6.96, 6.9626, 7.0]))
+    assert t_first == 1.0 and V_limit == pytest.approx(6.9625, rel=1e-12)
+    assert lag_unsteppable_from(p.replace(track={"relaxation": "constant"}), np.array([0.0]), np.array([9.0])) is None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = simulate(p, progress=False)
+    t_from = r.extra["lag_unsteppable_from_s"]
+    V = r.timeseries["V"]
+    first = int(np.argmax(V > 6.9625))
+    assert V[-1] > 6.9625 and t_from == pytest.approx(r.timeseries["t"][first])
+    assert any(issubclass(w.category, DriveWarning) and f"from t = {t_from:.4g} s" in str(w.message) for w in caught)
