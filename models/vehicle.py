@@ -608,7 +608,22 @@ def linearized_vehicle(mbs, items: VehicleItems, include_creep=False):
     for k, d in enumerate(items.drives):
         T[:, 4 * k:4 * k + 4] = reduction_matrix(mbs, d, d.params.drivetrain.chi, M.shape[0])
     T[mbs.GetNodeODE2Index(items.node), -1] = 1.0
+    _refuse_clamped(mbs, items, T, M)
     return T.T @ M @ T, T.T @ K @ T, T.T @ D @ T
+
+
+def _refuse_clamped(mbs, items, T, M):
+    """Refuse a system with mechanical coordinates beyond the drives and the vehicle node (a user's bogies):
+    the reduction would hold them at rest and give false modes (issue 23: 4.25 Hz where they are 5.31 and
+    6.80 Hz)."""
+    from .exudyn_drive.system_modes import _motor_coordinates
+    covered = set(np.nonzero(np.any(T != 0.0, axis=1))[0]) | set(_motor_coordinates(mbs, items.drives))
+    extra = [i for i in range(M.shape[0]) if i not in covered and np.any(M[i] != 0.0)]
+    if extra:
+        raise ConfigError(f"linearized_vehicle: the system has {len(extra)} mechanical coordinate(s) beyond the "
+                          f"drives and the vehicle node (ODE2 indices {extra[:6]}{' ...' if len(extra) > 6 else ''}, "
+                          f"e.g. the user's bogies or car body); this reduction would hold them at rest and give false "
+                          f"modes. Use models.exudyn_drive.linearize(mbs, drives), which keeps every body")
 
 
 def vehicle_timeseries(mbs, items: VehicleItems, data=None):

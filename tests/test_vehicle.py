@@ -314,6 +314,22 @@ def test_whole_vehicle_linearization_equals_the_hand_built_blocks():
                 assert abs(D[2, -1]) > 0 and np.isclose(D[2, -1], Dh[2, -1], rtol=1e-4)
 
 
+def test_whole_vehicle_linearization_refuses_a_system_with_bodies_it_would_clamp():
+    """A user's bogie (a mass on a spring to the vehicle node) is not in the reduction: refused, not held at rest."""
+    from exudyn.itemInterface import MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinateSpringDamper, ObjectMass1D
+    v = bobo("false", "polach-dry", "polach-dry", 0.0, extra=["track.V=6.0"])
+    SC, mbs = system()
+    items = add_vehicle(mbs, v)
+    bogie = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialVelocities=[v.V0]))
+    mbs.AddObject(ObjectMass1D(nodeNumber=bogie, mass=3000.0))
+    m_bogie = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=bogie, coordinate=0))
+    m_body = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=items.node, coordinate=0))
+    mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=[m_body, m_bogie], stiffness=5e6, damping=1e4))
+    mbs.Assemble()
+    with pytest.raises(ConfigError, match=r"1 mechanical coordinate\(s\) beyond the drives.*linearize\(mbs, drives\)"):
+        linearized_vehicle(mbs, items)
+
+
 # -- bad input ---------------------------------------------------------------------------------------
 @pytest.mark.parametrize("arrangement, match", [("Ao'Ao'", "unknown"), ([], "zero axles"), ([2, 0], "zero axles"),
                                                 ("", "unknown"), (3, "allowed")])
