@@ -45,24 +45,28 @@ def _add_contact(mbs, params, items, vehicle, creep_function, y0, N_spec=None):
     ct = contact_tables(params)
     relax = ct.relaxation_length > 0.0
     rows = _contact_coordinates(mbs, items, vehicle, relax, y0)
-    n = rows.size
-    mass = np.zeros((n, n))
-    if relax:
-        mass[rows.creep, rows.creep] = mass[rows.creep + 1, rows.creep + 1] = 1.0
     N = (ct.N_l, ct.N_r) if N_spec is None or callable(N_spec) else N_spec
     items.N_static = (float(N[0]), float(N[1]))
     laws = WheelLaws(params)
-    creep_function = _creep_function_form(items, creep_function, n)
+    layouts = _creep_function_form(mbs, items, creep_function, rows, vehicle, relax, y0)
+    creep_function = items.creep_function
     on = esym.Real(items.name + ".contact_on", 1.0) if creep_function == "symbolic" else [1.0]
     items.contact_switch = on
     if callable(N_spec):
         N = _wheel_loads_per_step(mbs, items, N_spec, N, creep_function)
-    if creep_function == "symbolic":
-        uf = _symbolic_contact_force(mbs, items, rows, ct, laws, N, on, params.V)
-    else:
-        uf = _python_contact_force(rows, ct, laws, N, on, params.V)
-    items.objects["contact"] = mbs.AddObject(ObjectGenericODE2(nodeNumbers=rows.nodes, massMatrix=mass,
-                                                               forceUserFunction=uf, name=items.name + ".contact"))
+    for rows in layouts:
+        n = rows.size
+        mass = np.zeros((n, n))
+        if relax:
+            mass[rows.creep, rows.creep] = mass[rows.creep + 1, rows.creep + 1] = 1.0
+        if rows.force_state is not None:
+            mass[rows.force_state, rows.force_state] = 1.0
+        if creep_function == "symbolic":
+            uf = _symbolic_contact_force(mbs, items, rows, ct, laws, N, on, params.V)
+        else:
+            uf = _python_contact_force(rows, ct, laws, N, on, params.V)
+        items.objects[rows.part] = mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=rows.nodes, massMatrix=mass, forceUserFunction=uf, name=items.name + "." + rows.part))
 
 
 @dataclass
@@ -76,6 +80,10 @@ class _ContactRows:
     creep: int | None
     vehicle: int | None
     size: int
+    sides: tuple = ("l", "r")  # the wheels whose creep torques it computes, in the order of ``wheel``
+    vehicle_force: bool = True  # it applies Σ T_i/r_i on the vehicle row (False on a mirror of it)
+    force_state: int | None = None  # the row whose velocity follows Σ T_i/r_i (``contact_split``)
+    part: str = "contact"  # its key in ``DriveItems.objects`` and its name's suffix
 
 
 def _contact_coordinates(mbs, items, vehicle, relax, y0) -> _ContactRows:
@@ -109,17 +117,25 @@ def _contact_coordinates(mbs, items, vehicle, relax, y0) -> _ContactRows:
     return _ContactRows(nodes=nodes, wheel=i_wheel, creep=i_creep, vehicle=i_veh, size=size)
 
 
-def _creep_function_form(items, creep_function, n):
-    """The force function's form as built: the one asked for, but Python over more coordinates than a
-    symbolic vector can hold (said in ``items.notes``)."""
-    if creep_function == "symbolic" and n > SYMBOLIC_MAX_COORDINATES:
-        # Exudyn 1.13.6 crashes (free(): invalid pointer) on indexing a symbolic vector of 8 or more entries:
-        # the contact over rigid-body nodes (6 coordinates each) takes the Python force function
-        creep_function = "python"
-        items.notes.append(f"the contact spans {n} coordinates (multi-coordinate nodes): its force function is "
-                           f"Python, as Exudyn's symbolic vectors hold at most {SYMBOLIC_MAX_COORDINATES} entries")
+def _creep_function_form(mbs, items, creep_function, rows, vehicle, relax, y0):
+    """The contact's objects' rows and the force function's form (``items.creep_function``): the one asked
+    for; a symbolic contact over more coordinates than a symbolic vector can hold is split into objects of
+    at most that many (``contact_split``), or, where no split fits, takes the Python function (said in
+    ``items.notes``)."""
+    layouts = [rows]
+    if creep_function == "symbolic" and rows.size > SYMBOLIC_MAX_COORDINATES:
+        # Exudyn 1.13.6 crashes (free(): invalid pointer) on reading a symbolic vector of 8 or more entries
+        # (docs/exudyn.md): the contact over a rigid-body node is split into objects of at most 7
+        from .contact_split import split_contact
+        layouts = split_contact(mbs, items, rows, vehicle, relax, y0)
+        if layouts is None:
+            layouts = [rows]
+            creep_function = "python"
+            items.notes.append(f"the contact spans {rows.size} coordinates (multi-coordinate nodes) and no split "
+                               f"into objects of at most {SYMBOLIC_MAX_COORDINATES} fits: its force function is "
+                               f"Python, as Exudyn's symbolic vectors hold at most {SYMBOLIC_MAX_COORDINATES} entries")
     items.creep_function = creep_function
-    return creep_function
+    return layouts
 
 
 def _wheel_loads_per_step(mbs, items, N_spec, N, creep_function):
@@ -167,28 +183,37 @@ def _symbolic_contact_force(mbs, items, rows, ct, laws, N, on, V0):
         else:
             x, V, V_reg = V0 * t, V0, max(abs(V0), v_min)
         f = [0.0] * n
-        T = []
-        for j, side in enumerate(("l", "r")):
-            w = r[j] * q_t[iw[j]] - V
+        T, lag = [], []
+        for k, side in enumerate(rows.sides):
+            j = 0 if side == "l" else 1
+            w = r[j] * q_t[iw[k]] - V
             s = w / V_reg
             T_star = (r[j] * N[j]) * _symbolic_wheel_mu(laws, side, x, s, w, s_r, V_reg)
             if relax:
-                T.append(q_t[ic + j])
+                T.append(q_t[ic + k])
                 rate = V_reg / _symbolic_lag_length(laws, side, x, s, w, ct, V_reg) if slope else V_reg / L
-                f[ic + j] = on * (rate * (T_star - q_t[ic + j]))
+                lag.append(on * (rate * (T_star - q_t[ic + k])))
+                f[ic + k] = lag[k]
             else:
                 T.append(T_star)
-            f[iw[j]] = on * (-T[j])
-        if i_veh is not None and not relax:
-            # T[j] is the law's whole expression tree, needed on the wheel and on the vehicle rows; Exudyn's
-            # symbolic trees share no subexpressions, so written twice it is evaluated twice. As the
-            # product of a constant matrix and the vector (T_l, T_r) it is evaluated once per call.
-            B = np.zeros((n, 2))
-            for j in range(2):
-                B[iw[j], j] = -1.0
-                B[i_veh, j] = 1.0 / r[j]
-            return esym.Matrix(B.tolist()) * esym.Vector([on * T[0], on * T[1]])
-        if i_veh is not None:
+            f[iw[k]] = on * (-T[k])
+        # T[k] (T* without, its lag with relaxation) is the law's whole expression tree, needed on two rows;
+        # Exudyn's symbolic trees share no subexpressions, so written twice it is evaluated twice. As the
+        # product of a constant matrix and the vector of them it is evaluated once per call.
+        if i_veh is not None and not relax and rows.vehicle_force:
+            B = np.zeros((n, len(T)))
+            for k, side in enumerate(rows.sides):
+                B[iw[k], k] = -1.0
+                B[i_veh, k] = 1.0 / r[0 if side == "l" else 1]
+            return esym.Matrix(B.tolist()) * esym.Vector([on * T_k for T_k in T])
+        if relax and rows.force_state is not None:  # the force state's rate: Σ (dT_i/dt)/r_i
+            B = np.zeros((n, len(T)))
+            for k, side in enumerate(rows.sides):
+                B[ic + k, k] = 1.0
+                B[rows.force_state, k] = 1.0 / r[0 if side == "l" else 1]
+                f[ic + k] = 0.0
+            return esym.Matrix(B.tolist()) * esym.Vector(lag) + esym.Vector(f)
+        if i_veh is not None and rows.vehicle_force:
             f[i_veh] = on * (T[0] / r[0] + T[1] / r[1])
         return f
     uf = CreateSymbolicUserFunction(mbs, contact_force, "forceUserFunction", itemTypeName="ObjectGenericODE2")
