@@ -11,7 +11,8 @@ a free rigid body (``ObjectRigidBody`` of the same mass, ``vehicle_node=(body, 0
 builds and factorizes the whole system's mass matrix at every stage) or a ``NodeRigidBodyRotVecLG``
 (rotation vector, Lie-group RK44: a constant mass matrix, factorized once). Their contacts are split
 into symbolic objects (``models.exudyn_drive.contact_split``). ``--python`` adds the Rxyz vehicle with the
-Python creep function (the path before the split). Times ``SolveDynamic`` only, sensors off;
+Python creep function (the path before the split). "1d+rxyz" is the 1D vehicle with a free Rxyz body beside
+it, connected to nothing: what the state-dependent mass matrix costs alone. Times ``SolveDynamic`` only, sensors off;
 rounds interleaved, medians printed with the ratios to 1d per drive count and t(n) / (n t(1)).
 """
 import argparse
@@ -35,10 +36,13 @@ def run(kind, n, relax, t_end, creep_function="symbolic"):
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     mass = MASS_PER_DRIVE * n
-    if kind == "1d":
+    if kind.startswith("1d"):
         node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialVelocities=[6.0]))
         mbs.AddObject(ObjectMass1D(nodeNumber=node, mass=mass))
         spec = node
+        if kind == "1d+rxyz":  # a free Euler-angle body beside, connected to nothing: its cost alone
+            other = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
+            mbs.AddObject(ObjectRigidBody(nodeNumber=other, mass=mass, inertia=[1e5, 1e5, 1e5, 0, 0, 0]))
     else:
         make = NodeRigidBodyRxyz if kind == "rxyz" else NodeRigidBodyRotVecLG
         node = mbs.AddNode(make(referenceCoordinates=[0.0] * 6, initialVelocities=[6.0, 0, 0, 0, 0, 0]))
@@ -67,7 +71,7 @@ def main():
     ap.add_argument("--python", action="store_true", help="also the 3D vehicle with the Python creep function")
     args = ap.parse_args()
     relax = not args.no_relaxation
-    kinds = [("1d", "symbolic"), ("rxyz", "symbolic"), ("rotvec", "symbolic")] + ([("rxyz", "python")] if args.python else [])
+    kinds = [("1d", "symbolic"), ("rxyz", "symbolic"), ("rotvec", "symbolic"), ("1d+rxyz", "symbolic")] + ([("rxyz", "python")] if args.python else [])
     times = {(k, f, n): [] for k, f in kinds for n in DRIVES}
     run("rxyz", 1, relax, 0.01)  # warm up
     for _ in range(args.repeat):

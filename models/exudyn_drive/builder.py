@@ -15,13 +15,14 @@ from .controller import DriveController
 from .coordinates import _check_initial_speeds, _coordinate_spec, _normal_force_spec, _wheel_specs
 from .items import DRIVES_KEY, DriveItems, _drive_name, _item_names
 from .motor import MOTOR_FORMS, add_motor
+from .mount import _mount_spec, add_mount_reactions
 from .sensors import _add_sensors
 
 GEAR_FORMS = ("reduced", "constraint")
 
 
 def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", creep_function="symbolic",
-              sensors=True, name=None, wheel_nodes=None, normal_force=None) -> DriveItems:
+              sensors=True, name=None, wheel_nodes=None, normal_force=None, mount=None) -> DriveItems:
     """Add the drive of ``params`` to ``mbs``; return the item indices. No assembly, no solve.
 
     ``gear``: ``"reduced"`` (explicit solvers) or ``"constraint"`` (implicit solvers), see module doc.
@@ -43,12 +44,18 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     ``normal_force``: the wheel loads N [N]: ``None`` (constant, from the parameters), a number or an
     ``(N_l, N_r)`` pair (constant), or a function ``f(mbs, t) -> (N_l, N_r)`` evaluated at the start of
     every step (a pre-step function; N then enters the C++ contact as named symbolic reals).
+    ``mount``: the body the motor's stator and the gearbox housing sit on (bogie frame, car body), as the
+    ``(node, coordinate)`` of its rotation about the wheelset axis (a ``Node1D``, a ``NodeGenericODE2``
+    coordinate, the z angle 5 of a ``NodeRigidBodyRxyz`` or 2 of a ``NodeRigidBody2D``): the stator's and the
+    gear's reactions act on it, and the rotor and pinion coordinates are relative to it
+    (``models.exudyn_drive.mount``). ``None``: both sit on the ground.
     """
     _check_forms(gear, creep_function, motor)
     name = _drive_name(mbs, name)
     vehicle = _coordinate_spec(mbs, vehicle_node, "vehicle_node", "translation") if vehicle_node is not None else None
     wheels = _wheel_specs(mbs, wheel_nodes) if wheel_nodes is not None else None
     N_spec = _normal_force_spec(normal_force)
+    mount_spec = _mount_spec(mbs, mount, wheels) if mount is not None else None
     y0 = initial_state(params)  # φ1..φ4, φ̇1..φ̇4, currents
     items = DriveItems(gear=gear, vehicle_node=vehicle[0] if vehicle else None, motor=motor, params=params,
                        name=name, vehicle=vehicle, own_wheels=wheels is None)
@@ -57,6 +64,8 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     _check_initial_speeds(mbs, params, vehicle, wheels, y0)
     _add_inertias(mbs, params.drivetrain, items, y0, wheels)
     _add_couplings(mbs, params.drivetrain, items)
+    if mount_spec is not None:
+        add_mount_reactions(mbs, items, mount_spec)
     if params.foc:
         items.controller = DriveController(params, items, y0)
     add_motor(mbs, params, items, y0[8:12])

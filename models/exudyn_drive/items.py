@@ -59,6 +59,7 @@ class DriveItems:
     tables: object = None  # the contact's ContactTables, once needed
     creep_function: str = "symbolic"  # the contact's force function as built ("python" over rigid bodies)
     notes: list = field(default_factory=list)  # what the builder chose on its own, in words
+    mount: object = None  # (node, coordinate, node size) of the body the motor and gearbox sit on, or None
 
     def wheel_loads(self, t):
         """(n, 2) wheel loads [N] held over the step that ends at each time of ``t``."""
