@@ -191,7 +191,7 @@ def test_vehicle_speed_from_a_rigid_body_coordinate_and_a_marker_equals_the_node
         mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
         runs.append(timeseries_from_sensors(mbs, d)[0])
         if kind != "1d":
-            assert d.creep_function == "python" and d.notes  # 8+ coordinates: Exudyn's symbolic vectors cannot
+            assert d.creep_function == "symbolic" and "contact_l" in d.objects  # 8+ coordinates: split, still symbolic
     for ts in runs[1:]:
         for col in ("V", "x_vehicle", "twist", "T_creep_l", "omega_motor"):
             assert np.allclose(ts[col], runs[0][col], rtol=1e-9, atol=1e-12 * np.max(np.abs(runs[0][col]))), col

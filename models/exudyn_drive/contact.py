@@ -128,7 +128,11 @@ def _creep_function_form(mbs, items, creep_function, rows, vehicle, relax, y0):
         # (docs/exudyn.md): the contact over a rigid-body node is split into objects of at most 7
         from .contact_split import split_contact
         layouts = split_contact(mbs, items, rows, vehicle, relax, y0)
-        if layouts is None:
+        if layouts is not None:
+            items.notes.append(f"the contact spans {rows.size} coordinates (multi-coordinate nodes): split into "
+                               f"symbolic objects of at most {SYMBOLIC_MAX_COORDINATES} "
+                               f"({', '.join(r.part for r in layouts)}; models.exudyn_drive.contact_split)")
+        else:
             layouts = [rows]
             creep_function = "python"
             items.notes.append(f"the contact spans {rows.size} coordinates (multi-coordinate nodes) and no split "
