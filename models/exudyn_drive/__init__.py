@@ -44,8 +44,10 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
 - Exudyn sensors for the states; ``timeseries_from_sensors`` gives the project's time series [``sensors``].
 
 The other rooms: ``items`` (``DriveItems``, the drives' names, the shared rail ground), ``coordinates``
-(the user's vehicle and wheel coordinates and wheel loads, and their initial-speed check) and
-``linearization`` (``linearized_mechanics``, ``settings_for``, ``reduction_matrix``,
+(the user's vehicle and wheel coordinates and wheel loads, and their initial-speed check),
+``contact_split`` (the contact over a rigid-body vehicle node as symbolic objects of at most 7
+coordinates), ``mount`` (``add_drive(mount=)``: the stator's and the gearbox's reactions on the user's
+bogie or body) and ``linearization`` (``linearized_mechanics``, ``settings_for``, ``reduction_matrix``,
 ``drive_tractive_force``: the assembled system at its current state). Every public name is importable
 from ``models.exudyn_drive``.
 

@@ -9,8 +9,6 @@ named symbolic reals set before each step), then the force function itself, symb
 vehicle of translational mass with its running resistance, for ``add_drive(vehicle_node=)``."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 import exudyn as exu
@@ -20,14 +18,12 @@ from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, NodeGenericODE2,
 
 from ..contact import (WheelLaws, contact_tables, creep_speed, regularized_mu, regularized_slope,
                        slope_relaxation_length)
+from .contact_split import SYMBOLIC_MAX_COORDINATES, _ContactRows, split_contact
 from .controller import add_prestep
 from .items import _item_names, rail_ground
 
 esym = exu.symbolic
 CREEP_FUNCTIONS = ("symbolic", "python")
-#: The largest coordinate vector a symbolic ObjectGenericODE2 function can index in Exudyn 1.13.6 (8 or more
-#: entries crash the process on the first index).
-SYMBOLIC_MAX_COORDINATES = 7
 
 
 def _add_contact(mbs, params, items, vehicle, creep_function, y0, N_spec=None):
@@ -67,23 +63,6 @@ def _add_contact(mbs, params, items, vehicle, creep_function, y0, N_spec=None):
             uf = _python_contact_force(rows, ct, laws, N, on, params.V)
         items.objects[rows.part] = mbs.AddObject(ObjectGenericODE2(
             nodeNumbers=rows.nodes, massMatrix=mass, forceUserFunction=uf, name=items.name + "." + rows.part))
-
-
-@dataclass
-class _ContactRows:
-    """Where the contact's force function reads and drives: its nodes, and the index in its coordinate
-    vector of each wheel's angle, of the first creep coordinate (``None`` without relaxation) and of the
-    vehicle's position (``None`` at a constant V); ``size`` the vector's length."""
-
-    nodes: list
-    wheel: list
-    creep: int | None
-    vehicle: int | None
-    size: int
-    sides: tuple = ("l", "r")  # the wheels whose creep torques it computes, in the order of ``wheel``
-    vehicle_force: bool = True  # it applies Σ T_i/r_i on the vehicle row (False on a mirror of it)
-    force_state: int | None = None  # the row whose velocity follows Σ T_i/r_i (``contact_split``)
-    part: str = "contact"  # its key in ``DriveItems.objects`` and its name's suffix
 
 
 def _contact_coordinates(mbs, items, vehicle, relax, y0) -> _ContactRows:
@@ -126,7 +105,6 @@ def _creep_function_form(mbs, items, creep_function, rows, vehicle, relax, y0):
     if creep_function == "symbolic" and rows.size > SYMBOLIC_MAX_COORDINATES:
         # Exudyn 1.13.6 crashes (free(): invalid pointer) on reading a symbolic vector of 8 or more entries
         # (docs/exudyn.md): the contact over a rigid-body node is split into objects of at most 7
-        from .contact_split import split_contact
         layouts = split_contact(mbs, items, rows, vehicle, relax, y0)
         if layouts is not None:
             items.notes.append(f"the contact spans {rows.size} coordinates (multi-coordinate nodes): split into "

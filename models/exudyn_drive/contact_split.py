@@ -28,12 +28,34 @@ multi-coordinate wheels), the contact stays one object with the Python force fun
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2
 
 from ..contact import contact_tables
-from .contact import SYMBOLIC_MAX_COORDINATES, _ContactRows
+
+#: The largest coordinate vector a symbolic ObjectGenericODE2 function can read in Exudyn 1.13.6 (8 or more
+#: entries crash the process on the first read).
+SYMBOLIC_MAX_COORDINATES = 7
+
+
+@dataclass
+class _ContactRows:
+    """Where the contact's force function reads and drives: its nodes, and the index in its coordinate
+    vector of each wheel's angle, of the first creep coordinate (``None`` without relaxation) and of the
+    vehicle's position (``None`` at a constant V); ``size`` the vector's length."""
+
+    nodes: list
+    wheel: list
+    creep: int | None
+    vehicle: int | None
+    size: int
+    sides: tuple = ("l", "r")  # the wheels whose creep torques it computes, in the order of ``wheel``
+    vehicle_force: bool = True  # it applies Σ T_i/r_i on the vehicle row (False on a mirror of it)
+    force_state: int | None = None  # the row whose velocity follows Σ T_i/r_i (``contact_split``)
+    part: str = "contact"  # its key in ``DriveItems.objects`` and its name's suffix
 
 
 def _node_size(mbs, node):
