@@ -71,16 +71,21 @@ def test_a_mount_held_at_rest_gives_todays_results():
     assert np.max(np.abs(a["T_motor"])) > 1e4  # the start's torques are large: the held mount took them
 
 
-@pytest.mark.parametrize("gear", ["reduced", "constraint"])
-def test_angular_momentum_about_the_wheelset_axis_is_conserved_without_the_rail(gear):
-    """Free pitch (500 kg m², no spring), contact off: the motor's start torque turns the rotor one way and
-    the bogie the other. L = Σ of every inertia times its absolute speed about the wheelset axis, written
-    here from the kinematics: rotor, pinion σ·ψ̇ + θ̇ (turning with the mount, in the opposite sense), gear
-    χ·ψ̇2 + θ̇ (the mesh in the housing), wheels, the mount."""
+@pytest.mark.parametrize("gear, body", [("reduced", "1d"), ("constraint", "1d"), ("reduced", "rxyz")])
+def test_angular_momentum_about_the_wheelset_axis_is_conserved_without_the_rail(gear, body):
+    """Free pitch (500 kg m², no spring; a Node1D, or the z angle of a free NodeRigidBodyRxyz), contact off:
+    the motor's start torque turns the rotor one way and the bogie the other. L = Σ of every inertia times
+    its absolute speed about the wheelset axis, written here from the kinematics: rotor, pinion σ·ψ̇ + θ̇
+    (turning with the mount, in the opposite sense), gear χ·ψ̇2 + θ̇ (the mesh in the housing), wheels,
+    the mount."""
     I_m = 500.0
     SC, mbs = _system()
-    node = _pitch_body(mbs, I_m)
-    d = add_drive(mbs, P, gear=gear, mount=(node, 0))
+    if body == "1d":
+        node, coord = _pitch_body(mbs, I_m), 0
+    else:
+        node, coord = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6)), 5
+        mbs.AddObject(ObjectRigidBody(nodeNumber=node, mass=1e4, inertia=[800.0, 900.0, I_m, 0, 0, 0]))
+    d = add_drive(mbs, P, gear=gear, mount=(node, coord))
     s = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=OVT.Coordinates_t, storeInternal=True,
                                  writeToFile=False))
     d.contact_switch.SetValue(0.0)  # no rail
@@ -96,7 +101,7 @@ def test_angular_momentum_about_the_wheelset_axis_is_conserved_without_the_rail(
     else:
         _solve(mbs, d, 0.1)
     ts = timeseries_from_sensors(mbs, d)[0]
-    th = mbs.GetSensorStoredData(s)[:, 1]
+    th = mbs.GetSensorStoredData(s)[:, 1 + coord]
     n = min(len(ts), len(th))
     dt, chi = P.drivetrain, P.drivetrain.chi
     w1, w2, wl, wr, th = (ts["omega_motor"][:n], ts["omega_pinion"][:n], ts["omega_wheel_l"][:n],

@@ -30,7 +30,10 @@ class DriveItems:
     all. With the user's own wheels (``own_wheels`` False) ``nodes["wheel_l"]`` / ``["wheel_r"]`` are the
     user's nodes, ``wheel_coordinates`` the coordinates used, ``objects["wheel_l"]`` None. ``vehicle`` is
     the (node, coordinate, node size) the vehicle speed comes from; ``wheel_loads(t)`` the wheel loads held
-    over each step (docs/vehicle.md).
+    over each step (docs/vehicle.md). Over a rigid-body vehicle node the contact may be split
+    (``contact_l``, ``contact_r``, or ``contact`` with ``vehicle_mirror`` and ``traction``:
+    ``contact_split``); with ``mount`` the rotor and pinion coordinates are relative to the mount and
+    ``objects["mount"]`` carries its reactions (``mount``).
     """
 
     gear: str
