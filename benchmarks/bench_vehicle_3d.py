@@ -11,8 +11,9 @@ a free rigid body (``ObjectRigidBody`` of the same mass, ``vehicle_node=(body, 0
 builds and factorizes the whole system's mass matrix at every stage) or a ``NodeRigidBodyRotVecLG``
 (rotation vector, Lie-group RK44: a constant mass matrix, factorized once). Their contacts are split
 into symbolic objects (``models.exudyn_drive.contact_split``). ``--python`` adds the Rxyz vehicle with the
-Python creep function (the path before the split). "1d+rxyz" is the 1D vehicle with a free Rxyz body beside
-it, connected to nothing: what the state-dependent mass matrix costs alone. Times ``SolveDynamic`` only, sensors off;
+Python creep function (the path before the split). Time is the process's CPU time (``time.process_time``) of
+``SolveDynamic``, so that a machine shared with other runs slows the figures less than wall time would. "1d+rxyz" is the 1D vehicle with a free Rxyz body beside
+it, connected to nothing: what the state-dependent mass matrix costs alone. Times ``SolveDynamic`` only (CPU time), sensors off;
 rounds interleaved, medians printed with the ratios to 1d per drive count and t(n) / (n t(1)).
 """
 import argparse
@@ -58,9 +59,9 @@ def run(kind, n, relax, t_end, creep_function="symbolic"):
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
     ss.solution.file.write = False
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
-    return (time.perf_counter() - t0) / t_end
+    return (time.process_time() - t0) / t_end
 
 
 def main():
@@ -79,7 +80,7 @@ def main():
             times[key].append(run(key[0], key[2], relax, args.t_end, key[1]))
     print(f"cores: {os.cpu_count()}; exudyn-rk4, {args.t_end:g} s simulated at h = 1e-4, Polach dry"
           f"{', relaxation 5 mm' if relax else ', no relaxation'}, median of {args.repeat} interleaved rounds")
-    print(f"{'vehicle':>15s} {'drives':>6s} {'s per sim. s':>13s} {'per drive':>10s} {'/ (n x one)':>12s} "
+    print(f"{'vehicle':>15s} {'drives':>6s} {'CPU s/sim. s':>13s} {'per drive':>10s} {'/ (n x one)':>12s} "
           f"{'/ 1d':>6s}")
     med = {key: statistics.median(v) for key, v in times.items()}
     for k, f in kinds:

@@ -11,16 +11,16 @@ split is exact (the same equations, no approximation):
 - **with creep relaxation**, the creep torques are states, and two one-coordinate nodes carry what the
   contact needs of the vehicle:
 
-  * a *mirror* x_m of the vehicle coordinate x: an object over (vehicle node, mirror) whose only term is
-    the mass matrix c·(e_x − e_m)(e_x − e_m)ᵀ and no force. Its row gives c·(ẍ_m − ẍ) = 0, its x row
+  * a *mirror* x_m of the vehicle coordinate x: the object ``vehicle_views`` over (vehicle node, mirror,
+    traction state) has the mass matrix c·(e_x − e_m)(e_x − e_m)ᵀ and no force on the mirror. Its row gives c·(ẍ_m − ẍ) = 0, its x row
     adds c·(ẍ − ẍ_m) = 0 to the vehicle's equation: the mirror moves with x exactly (same start, same
     acceleration) and leaves the vehicle's equation as it was. The matrix is symmetric and positive
     semi-definite; c is the mass found on the vehicle node (1 kg if none yet), so that the solve's
     round-off stays at the vehicle's;
   * a *traction* state u whose velocity is Σ T_i/r_i: the contact (wheels, creep node, mirror, u: at most
     6 coordinates) drives u̇ with Σ (dT_i/dt)/r_i, the creep rows' own rates, and u̇ starts at
-    Σ T_i(0)/r_i; an object over (vehicle node, u) with the constant damping entry D[x, u] = −1 puts
-    +u̇ = Σ T_i/r_i on x. No user function there.
+    Σ T_i(0)/r_i; the constant damping entry D[x, u] = −1 of ``vehicle_views`` puts +u̇ = Σ T_i/r_i on x.
+    No user function there (constant matrices: the 7-entry limit does not apply).
 
 Where no split fits (a vehicle node of 7 coordinates such as ``NodeRigidBodyEP``, or the user's
 multi-coordinate wheels), the contact stays one object with the Python force function, said in
@@ -125,15 +125,13 @@ def _add_vehicle_views(mbs, items, vehicle, y0):
     traction = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
                                            initialCoordinates_t=[float(u0)], numberOfODE2Coordinates=1,
                                            name=pre + "traction"))
-    e = np.zeros(size + 1)
+    e = np.zeros(size + 2)  # rows: the vehicle node's coordinates, the mirror, the traction state
     e[coord], e[size] = 1.0, -1.0
-    c = _node_mass(mbs, node)
-    items.objects["vehicle_mirror"] = mbs.AddObject(ObjectGenericODE2(
-        nodeNumbers=[node, mirror], massMatrix=(c * np.outer(e, e)).tolist(), name=pre + "vehicle_mirror"))
-    D = np.zeros((size + 1, size + 1))
-    D[coord, size] = -1.0  # M q̈ + D q̇ = f: +u̇ on the vehicle's coordinate
-    items.objects["traction"] = mbs.AddObject(ObjectGenericODE2(
-        nodeNumbers=[node, traction], massMatrix=np.zeros((size + 1, size + 1)).tolist(), dampingMatrix=D.tolist(),
-        name=pre + "traction"))
+    D = np.zeros((size + 2, size + 2))
+    D[coord, size + 1] = -1.0  # M q̈ + D q̇ = f: +u̇ on the vehicle's coordinate
+    # constant matrices and no user function: Exudyn's 7-entry limit of symbolic vectors does not apply
+    items.objects["vehicle_views"] = mbs.AddObject(ObjectGenericODE2(
+        nodeNumbers=[node, mirror, traction], massMatrix=(_node_mass(mbs, node) * np.outer(e, e)).tolist(),
+        dampingMatrix=D.tolist(), name=pre + "vehicle_views"))
     items.nodes["vehicle_mirror"], items.nodes["traction"] = mirror, traction
     return mirror, traction

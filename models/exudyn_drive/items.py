@@ -31,7 +31,8 @@ class DriveItems:
     user's nodes, ``wheel_coordinates`` the coordinates used, ``objects["wheel_l"]`` None. ``vehicle`` is
     the (node, coordinate, node size) the vehicle speed comes from; ``wheel_loads(t)`` the wheel loads held
     over each step (docs/vehicle.md). Over a rigid-body vehicle node the contact may be split
-    (``contact_l``, ``contact_r``, or ``contact`` with ``vehicle_mirror`` and ``traction``:
+    (``contact_l``, ``contact_r``, or ``contact`` with ``vehicle_views`` on the nodes ``vehicle_mirror`` and
+    ``traction``:
     ``contact_split``); with ``mount`` the rotor and pinion coordinates are relative to the mount and
     ``objects["mount"]`` carries its reactions (``mount``).
     """
