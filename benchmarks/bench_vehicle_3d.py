@@ -14,12 +14,16 @@ into symbolic objects (``models.exudyn_drive.contact_split``). ``--python`` adds
 Python creep function (the path before the split). Time is the process's CPU time (``time.process_time``) of
 ``SolveDynamic``, so that a machine shared with other runs slows the figures less than wall time would. "1d+rxyz" is the 1D vehicle with a free Rxyz body beside
 it, connected to nothing: what the state-dependent mass matrix costs alone. Times ``SolveDynamic`` only (CPU time), sensors off;
-rounds interleaved, medians printed with the ratios to 1d per drive count and t(n) / (n t(1)).
+rounds interleaved, medians printed with the ratios to 1d per drive count and t(n) / (n t(1)), then the cost of
+each added drive (the slope from 1 to 8, without the body's once-only cost) and the largest deviation of t(n)
+from a straight line a + b·n.
 """
 import argparse
 import os
 import statistics
 import time
+
+import numpy as np
 
 import exudyn as exu
 from exudyn.itemInterface import Node1D, NodeRigidBodyRotVecLG, NodeRigidBodyRxyz, ObjectMass1D, ObjectRigidBody
@@ -89,6 +93,16 @@ def main():
             m = med[(k, f, n)]
             print(f"{k + ' ' + f:>15s} {n:6d} {m:13.4f} {m / n:10.4f} {m / (n * one):12.3f} "
                   f"{m / med[('1d', 'symbolic', n)]:6.2f}")
+    # the cost of one more drive, without what the vehicle body costs once: the slope from 1 to 8 drives,
+    # and how far t(n) strays from the straight line a + b·n through the four points (least squares)
+    print(f"{'vehicle':>15s} {'per added drive':>16s} {'/ 1d':>6s} {'max |t - (a + b n)| / t':>24s}")
+    n_arr = np.array(DRIVES, dtype=float)
+    slope_1d = (med[("1d", "symbolic", 8)] - med[("1d", "symbolic", 1)]) / 7.0
+    for k, f in kinds:
+        t = np.array([med[(k, f, n)] for n in DRIVES])
+        b, a = np.polyfit(n_arr, t, 1)
+        slope = (t[-1] - t[0]) / 7.0
+        print(f"{k + ' ' + f:>15s} {slope:16.4f} {slope / slope_1d:6.2f} {np.max(np.abs(t - (a + b * n_arr)) / t):24.3f}")
 
 
 if __name__ == "__main__":
