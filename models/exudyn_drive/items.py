@@ -30,7 +30,11 @@ class DriveItems:
     all. With the user's own wheels (``own_wheels`` False) ``nodes["wheel_l"]`` / ``["wheel_r"]`` are the
     user's nodes, ``wheel_coordinates`` the coordinates used, ``objects["wheel_l"]`` None. ``vehicle`` is
     the (node, coordinate, node size) the vehicle speed comes from; ``wheel_loads(t)`` the wheel loads held
-    over each step (docs/vehicle.md).
+    over each step (docs/vehicle.md). Over a rigid-body vehicle node the contact may be split
+    (``contact_l``, ``contact_r``, or ``contact`` with ``vehicle_views`` on the nodes ``vehicle_mirror`` and
+    ``traction``:
+    ``contact_split``); with ``mount`` the rotor and pinion coordinates are relative to the mount and
+    ``objects["mount"]`` carries its reactions (``mount``).
     """
 
     gear: str
@@ -59,6 +63,7 @@ class DriveItems:
     tables: object = None  # the contact's ContactTables, once needed
     creep_function: str = "symbolic"  # the contact's force function as built ("python" over rigid bodies)
     notes: list = field(default_factory=list)  # what the builder chose on its own, in words
+    mount: object = None  # (node, coordinate, node size) of the body the motor and gearbox sit on, or None
 
     def wheel_loads(self, t):
         """(n, 2) wheel loads [N] held over the step that ends at each time of ``t``."""
