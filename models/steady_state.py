@@ -526,12 +526,14 @@ class FocOperatingPoint:
                 "notes": self.notes}
 
 
-def foc_operating_point(params) -> FocOperatingPoint:
+def foc_operating_point(params, omega_wheel=None) -> FocOperatingPoint:
     """The FOC drive's steady state at ``control.T_demand`` (see :class:`FocOperatingPoint`), the demand limited as
     the controller limits it (the current limit at ψ_r_ref, and T_max, P_max/|ω| and with field weakening the
     machine's envelope at the wheel speed of the balance, ``electric.traction_control.torque_limits``). Of several
-    wheel speeds that balance the torque, the one of lowest non-negative creep is taken (the others are
-    listed). Raises :class:`NoOperatingPoint` if none balances it, e.g. a demand beyond the adhesion limit."""
+    wheel speeds that balance the torque, the one of lowest non-negative creep is taken, or with ``omega_wheel``
+    [rad/s] the one nearest that wheel speed (a speed loop that holds it: the torque is then the balance's there,
+    and on Eq. (4)'s law above ≈ 2.09 kNm a second balance lies on the rising branch). Raises
+    :class:`NoOperatingPoint` if none balances it, e.g. a demand beyond the adhesion limit."""
     from electric import foc_constants, foc_steady_currents
     model = SyncFrameModel(params)
     cp = foc_constants(params.supply, params.motor)
@@ -569,6 +571,8 @@ def foc_operating_point(params) -> FocOperatingPoint:
                                f"jump of the adhesion law")
     good = [s for s in roots if s >= 0.0]
     s = min(good) if good else max(roots)
+    if omega_wheel is not None:
+        s = min(roots, key=lambda q: abs((V + q * V_reg) / r_bar - omega_wheel))
     w = (V + s * V_reg) / r_bar
     T = limited(w)
     T_l, T_r = model.creep_torque(w, "l"), model.creep_torque(w, "r")
@@ -594,7 +598,7 @@ def foc_operating_point_with_notes(params):
             w = c.v_ref / params.mean_wheel_radius
             T = model.chi * (model.creep_torque(w, "l") + model.creep_torque(w, "r"))
             if 0.0 <= T <= c.T_demand:
-                op = foc_operating_point(params.replace(control={"T_demand": float(T)}))
+                op = foc_operating_point(params.replace(control={"T_demand": float(T)}), omega_wheel=w)
                 note.append(f"the speed PI holds the wheels at v_ref = {c.v_ref:g} m/s (torque {T:.5g} Nm, "
                             f"below the demand {c.T_demand:g} Nm)")
             else:
