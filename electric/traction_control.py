@@ -139,6 +139,10 @@ class TractionControl:
     damping_phase: float = param(150.0, "deg", "φ: the filter's phase at f0, a lead (> 0) making up the lag of "
                                  "the computation delay and the current loop (chosen from the sampled map)",
                                  gt=(-180, "must be in (-180, 180]"), le=(180, "must be in (-180, 180]"))
+    damping_commissioning: bool = param(False, "–", "True: before the run, damping_frequency and damping_phase are "
+                                        "set to this drive from its sampled map without the damper (the axle "
+                                        "mode's frequency, the phase of its fastest decay at damping_gain; "
+                                        "models.analysis.damper_commissioning); the run's config records them")
 
     def __post_init__(self):
         check_fields("control", self)

@@ -374,8 +374,8 @@ def _add_studies(sub) -> None:
     study_options(p, "TOML parameter file (default: the paper-literal defaults, runs/base.toml)", "out/paper")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: exudyn-rk4)")
     p.add_argument("--matrix", action="store_true",
-                   help="judge the claims under each model variant (paper-literal, FOC, asymmetric, relaxation, "
-                        "relaxation-slope, regularized): claims_matrix.md and one report per variant")
+                   help="judge the claims under each model variant (paper-literal, FOC, active damping, asymmetric, "
+                        "relaxation, relaxation-slope, regularized): claims_matrix.md and one report per variant")
     p.add_argument("--axle-load", action="store_true",
                    help="map the limit cycle's axle-torque amplitude over s0 and k2 = k3 beside its closed form and "
                         "the press fit (axle_load.md, .csv, .png; docs/paper.md)")

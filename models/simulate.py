@@ -11,12 +11,19 @@ __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
 
 def _check_damping(params):
-    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``)."""
+    """The active damper commissioned to the drive when asked (``control.damping_commissioning``, then recorded
+    in the returned params with the flag off); one that destabilises the sampled drive is refused
+    (``models.steady_state_sampled``). Returns the params to run."""
     from .steady_state_sampled import check_active_damping
+    c = params.control
     try:
+        if params.foc and c.active_damping and c.damping_commissioning:
+            from .analysis.damper_commissioning import commission_damper
+            params = commission_damper(params)[0].replace(control={"damping_commissioning": False})
         check_active_damping(params)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
+    return params
 
 
 def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
@@ -56,7 +63,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     if is_drive:
         path = Path(timeseries_path) if timeseries_path is not None else None
         check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
-        _check_damping(params)
+        params = _check_damping(params)
         flags, stream_to = check.summary_flags, path if check.stream else None
     else:
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags

@@ -1,7 +1,7 @@
 """runs/foc_active_damping.toml with and without the active damper, on the paper's symmetric wheelset and with
 the gear off-centre, and one figure per wheelset (docs/foc.md, "Active damping").
 
-    python runs/foc_active_damping.py [--out out/foc_active_damping] [--force]
+    python runs/foc_active_damping.py [--out out/foc_active_damping] [--force] [--robustness]
 
 Each run starts at the sampled drive's operating point with a 1e-4 rad twist seed. Writes each run's folder
 and ``<wheelset>.png``: the axle twist φ_wheel_l − φ_wheel_r, the left axle half's torque, T_ref and the
@@ -11,6 +11,9 @@ creep torques over the wheel radius) and the axle mode's eigenvalue from the sam
 ``growth.csv`` and ``growth.png``: the sampled map's growth rates (delay and zero-order hold exact; the loop's
 filter in the map) of the axle mode and of the fastest other mode against the damper's gain and against s0,
 on the off-centre wheelset, the other filter settings those of the .toml (:func:`growth_table`).
+
+``robustness.csv`` (``--robustness``): the axle mode's growth rate over s0 × k2 × wheel inertias (±30 %) without
+the damper, with the fixed filter and with the damper commissioned to each drive (:func:`robustness_table`).
 """
 import argparse
 from pathlib import Path
@@ -25,6 +28,46 @@ HERE = Path(__file__).resolve().parent
 WHEELSETS = {"symmetric": ["drivetrain.k2=6.9e7", "drivetrain.k3=6.9e7"], "off_centre": []}
 GAINS = (0.0, 1000.0, 2000.0, 4000.0, 6000.0, 8000.0)
 S0S = (0.02, 0.05, 0.1, 0.2, 0.3)
+FACTORS = (0.7, 1.0, 1.3)  # ±30 % in k2 and in the wheel inertias I_kl = I_kr
+
+
+def robustness_table(params, s0s=S0S, factors=FACTORS):
+    """Rows over s0 × k2 × wheel inertias (each ×0.7, 1, 1.3) of the sampled map: the axle mode's frequency and
+    growth rate without the damper, with the .toml's fixed filter and with the damper commissioned to that
+    drive (``models.analysis.damper_commissioning``: f0 at its axle mode, the phase of the fastest decay at
+    the .toml's gain), and the fastest other mode in each case [Hz, 1/s]."""
+    from models.analysis.damper_commissioning import commission_damper, same_mode
+    rows = []
+    d = params.drivetrain
+    for s0 in s0s:
+        for fk in factors:
+            for fi in factors:
+                p = params.replace(track={"s0": s0}, drivetrain={"k2": fk * d.k2, "I_kl": fi * d.I_kl,
+                                                                 "I_kr": fi * d.I_kr})
+                off = modes(p.replace(control={"active_damping": False}))
+                axle = next(m for m in off if m.name.startswith("axle"))
+                tuned = commission_damper(p)[0]
+                row = [s0, fk, fi, axle.frequency_Hz, axle.growth_rate, _fastest_other(off, axle)]
+                for q in (p, tuned):
+                    ms = modes(q)
+                    hit = same_mode(ms, axle)
+                    row += [hit.growth_rate, _fastest_other(ms, hit)]
+                rows.append(row + [tuned.control.damping_frequency, tuned.control.damping_phase])
+    return rows
+
+
+def _fastest_other(mode_list, mode):
+    return max(m.growth_rate for m in mode_list if m is not mode)
+
+
+def write_robustness(rows, out):
+    head = ("s0,k2_factor,wheel_inertia_factor,axle_frequency_Hz,axle_growth_undamped,other_growth_undamped,"
+            "axle_growth_fixed,other_growth_fixed,axle_growth_commissioned,other_growth_commissioned,"
+            "commissioned_f0_Hz,commissioned_phase_deg")
+    with open(out / "robustness.csv", "w") as f:
+        f.write(head + "\n")
+        for r in rows:
+            f.write(",".join(f"{x:g}" if i < 3 else f"{x:.3f}" for i, x in enumerate(r)) + "\n")
 
 
 def growth_table(params, gains=GAINS, s0s=S0S):
@@ -90,6 +133,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="out/foc_active_damping", help="output folder")
     ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    ap.add_argument("--robustness", action="store_true", help="also the range study (robustness.csv, ≈ 15 min): "
+                    "s0 × k2 × wheel inertias, the fixed and the commissioned damper")
     args = ap.parse_args(argv)
     out = Path(args.out)
     prepare_out(out, args.force, inputs=[HERE / "foc_active_damping.toml"])
@@ -115,6 +160,13 @@ def main(argv=None):
     for r in rows:
         print(f"s0 = {r[0]:<5g} K_d = {r[1]:6.0f}: axle {r[2]:.1f} Hz {r[3]:+.2f} 1/s; fastest other {r[4]} "
               f"{r[5]:+.2f} 1/s")
+    if args.robustness:
+        rows = robustness_table(load_config(HERE / "foc_active_damping.toml"))
+        write_robustness(rows, out)
+        for r in rows:
+            print(f"s0 = {r[0]:<5g} k2 x{r[1]:g} I x{r[2]:g}: axle {r[3]:.1f} Hz; undamped {r[4]:+.2f} (other "
+                  f"{r[5]:+.2f}); fixed {r[6]:+.2f} ({r[7]:+.2f}); commissioned f0 {r[10]:.1f} Hz, {r[11]:.0f} deg: "
+                  f"{r[8]:+.2f} ({r[9]:+.2f}) 1/s")
     print(f"written: {out}/growth.csv, growth.png, {out}/symmetric.png, {out}/off_centre.png and one folder per run")
 
 

@@ -15,7 +15,8 @@ from models.steady_state_sampled import check_active_damping
 from models.timeseries import STATES
 
 FOC = ["supply.kind=\"foc\"", "supply.T_s=5e-4", "supply.alpha_c=400.0", "control.speed_control=true",
-       "control.v_ref=6.93", "control.antislip=false", "track.s0=0.2", 'initial.state="operating-point"']
+       "control.v_ref=6.93", "control.antislip=false", "track.s0=0.2", 'initial.state="operating-point"',
+       "control.T_demand=3000.0"]  # runs/foc_active_damping.toml
 OFF_CENTRE = ["drivetrain.k2=1.7e8", "drivetrain.k3=4.3e7"]  # runs/asymmetric.toml
 ON = ["control.active_damping=true"]
 
@@ -64,7 +65,7 @@ def _twist(r):
 def test_criteria_on_the_off_centre_wheelset():
     """From the operating point (twist seed 1e-4 rad), 5 s, reference solver: the axle mode's eigenvalue has a
     negative real part; the twist oscillation at 5 s is below 5 % of the undamped run's; the mean tractive
-    effort within 2 %; the eigenvalue's growth rate matches the simulated envelope's within 5 %."""
+    effort over the 5 s within 2 %; the eigenvalue's growth rate matches the simulated envelope's within 5 %."""
     run = ["simulation.t_end=5.0", "simulation.output_dt=2e-4", "initial.twist0=1e-4"]
     p0 = loads_config("", FOC + OFF_CENTRE + run)
     p1 = loads_config("", FOC + OFF_CENTRE + run + ON)
@@ -79,15 +80,14 @@ def test_criteria_on_the_off_centre_wheelset():
     assert amp1 < 0.05 * amp0, (amp1, amp0)
     F0 = np.asarray(r0.timeseries["T_creep_l"]) + np.asarray(r0.timeseries["T_creep_r"])
     F1 = np.asarray(r1.timeseries["T_creep_l"]) + np.asarray(r1.timeseries["T_creep_r"])
-    # the damped run is steady: the creep torques balance the motor's through the gear (T_motor·χ... as a
-    # torque balance of the rigid drivetrain, at the end of the run)
+    # the damped run is steady: the creep torques balance the motor's through the gear (a torque balance of the
+    # rigid drivetrain, at the end of the run)
     T_m = np.asarray(r1.timeseries["T_motor"])
     assert abs(F1[-1] - T_m[-1] / p1.drivetrain.chi) <= 1e-3 * abs(F1[-1]), (F1[-1], T_m[-1] / p1.drivetrain.chi)
-    # the undamped run while its oscillation grows (to 1.5 s): within 2 %; in its saturated limit cycle (from
-    # ≈ 1.7 s) the speed PI hits its T_demand cap, the rim speed drops and the mean creep moves up the falling
-    # branch (0.188 against 0.199), 2.7 % more effort over 2-5 s (docs/foc.md, "Active damping")
-    growing = t < 1.5
-    assert abs(np.mean(F1[growing]) - np.mean(F0[growing])) <= 0.02 * abs(np.mean(F0[growing]))
+    # neither run's speed PI reaches the cruise cap T_demand = 3 kNm (the undamped limit cycle's T_ref peaks
+    # at ≈ 2.46 kNm), so both hold the same commanded operating point; the mean effort over the whole 5 s
+    assert np.max(np.asarray(r0.timeseries["T_ref"])) < 0.95 * p0.control.T_demand
+    assert abs(np.mean(F1) - np.mean(F0)) <= 0.02 * abs(np.mean(F0)), (np.mean(F1), np.mean(F0))
     # envelope: the twist's amplitude at the mode's frequency, least squares over windows of 10 periods (an
     # offset and a slope taken out: the slow modes), fitted where it decays
     w, dt = lam.imag, t[1] - t[0]

@@ -1,5 +1,5 @@
 """The paper's claims judged under each model variant the package has (``wheelset-drive paper --matrix``):
-the paper-literal model, field-oriented control, an asymmetric wheelset, creep relaxation (a constant L,
+the paper-literal model, field-oriented control (without and with the active damper), an asymmetric wheelset, creep relaxation (a constant L,
 and L following the law's slope) and the law regularized through zero creep, each a full run of the paper's study (``models.analysis.paper``) from the
 same base config, in one table with the numbers.
 """
@@ -17,6 +17,14 @@ MODEL_VARIANTS = (
      {"supply": {"kind": "foc", "T_s": 5e-4},
       "control": {"speed_control": True, "speed_feedback": "wheel", "antislip": False},
       "initial": {"state": "operating-point", "currents": "zero"}}),
+    ("active damping", "FOC as above with the active damper on the motor speed, commissioned to each of the study's "
+                       "drives (control.damping_commissioning: f0 at the mode it reaches, the phase of its fastest "
+                       "decay at K_d = 4000 Nms/rad; docs/foc.md). With equal axle halves it cannot reach the axle "
+                       "mode, so its verdicts are the FOC column's",
+     {"supply": {"kind": "foc", "T_s": 5e-4},
+      "control": {"speed_control": True, "speed_feedback": "wheel", "antislip": False, "active_damping": True,
+                  "damping_commissioning": True},
+      "initial": {"state": "operating-point", "currents": "zero"}}),
     ("asymmetric", "the right wheel's inertia 5 % above the left's, I_kr = 1.05·I_kl", {"drivetrain": {"I_kr": None}}),
     ("relaxation", "creep-force relaxation, L = 5 mm", {"track": {"relaxation_length": 0.005}}),
     ("relaxation-slope", "creep-force relaxation following the law's slope, L = 5 mm at zero creep, the floor "
@@ -31,7 +39,7 @@ def _resolve(base, name, overrides):
     over = {s: dict(v) for s, v in overrides.items()}
     if name == "asymmetric":
         over["drivetrain"]["I_kr"] = 1.05 * base.drivetrain.I_kl
-    if name == "FOC":
+    if name in ("FOC", "active damping"):
         over["control"]["v_ref"] = base.V * (1.0 + base.s0)  # the wheels' rim speed at the base creep
     return base.replace(**over)
 

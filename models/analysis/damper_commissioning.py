@@ -1,0 +1,114 @@
+"""Commissioning the active damper (``control.active_damping``, ``electric.active_damping``) to the drive it is
+fitted to: its centre frequency and phase from the drive's own sampled map, as a commissioning engineer sets a
+drive-train damper from a measured resonance and a phase test.
+
+1. The target mode: the axle-antisymmetric mode of the sampled map without the damper (delay and ZOH exact,
+   ``models.analysis.sampled``); its frequency is f0. Where the damper cannot reach it (equal axle halves: the
+   mode leaves the rotor at rest, docs/foc.md "Active damping"), the least stable oscillatory mechanical mode
+   it does reach instead.
+   Reachable means: to first order in the gain the mode's eigenvalue moves by Δλ = K·b·e^{jφ} (the filter's
+   unit gain and set phase at its centre), so Re Δλ(φ) = K·|b|·cos(φ + arg b); two small-gain probes of the
+   map at φ = 0° and 90° give |b| and arg b (the eigenvalue sensitivity to a feedback gain, measured on the
+   map; first-order perturbation of a simple eigenvalue), and |b| must exceed :data:`REACHABLE`.
+2. The phase: the one of the fastest decay of the target at the working gain ``control.damping_gain``,
+   stepped over the circle in 15° and refined to 1.9° (a phase test on the drive: set φ, measure the decay),
+   penalised where another mode grows faster than the fastest one without the damper. The first-order phase
+   180° − arg b is not used: at the working gain the filter's own poles (near f0) couple with the mode and the
+   best phase moves (measured on the off-centre wheelset: 114° first-order, −2.6 1/s; 165° at K_d = 4000,
+   −6.8 1/s; docs/foc.md).
+
+The gain and ζ are not commissioned: ``control.damping_gain`` and ``damping_zeta`` as given.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: the probes' gain [Nms/rad]: 5 % of the default K_d, where Δλ is linear in K to < 1 % (docs/foc.md)
+PROBE_GAIN = 200.0
+#: the target must move by at least this much per unit gain [1/s per Nms/rad] to count as reachable; the
+#: finite-difference noise of an unreachable mode's eigenvalue is ~1e-9·|λ| ≈ 1e-6 1/s over PROBE_GAIN
+REACHABLE = 1e-7
+MECHANICAL = ("axle", "drivetrain", "clutch", "electromechanical")
+
+
+def _eigen(params):
+    from .sampled import sampled_foc_eigen
+    lam = sampled_foc_eigen(params)[0]
+    return lam[np.isfinite(lam)]
+
+
+def _moved(lam0, lam):
+    """The eigenvalue of ``lam`` nearest ``lam0`` (the same mode with a small gain)."""
+    return complex(lam[int(np.argmin(np.abs(lam - lam0)))])
+
+
+def damper_sensitivity(params, eigenvalue, f0):
+    """(|b|, arg b [rad]): Re Δλ = K·|b|·cos(φ + arg b) of the mode at ``eigenvalue`` (of ``params`` without the
+    damper) with the damper centred at ``f0`` [Hz], from the two probes of the module docstring."""
+    probe = {"active_damping": True, "damping_gain": PROBE_GAIN, "damping_frequency": float(f0)}
+    re = []
+    for phase in (0.0, 90.0):
+        lam = _eigen(params.replace(control={**probe, "damping_phase": phase}))
+        re.append(_moved(eigenvalue, lam).real - eigenvalue.real)
+    # Re Δλ(0) = K|b| cos(arg b), Re Δλ(90°) = −K|b| sin(arg b)
+    return math.hypot(re[0], re[1]) / PROBE_GAIN, math.atan2(-re[1], re[0])
+
+
+def commission_damper(params):
+    """(params with ``control.damping_frequency`` and ``damping_phase`` commissioned, the target mode's name,
+    its frequency [Hz], |b| [1/s per Nms/rad]) for an FOC drive (module docstring). Raises ``ValueError`` when
+    the damper reaches no oscillatory mechanical mode."""
+    from .stability import modes
+    if not params.foc:
+        raise ValueError(f"supply.kind = {params.supply.kind!r}: the active damper is part of the inverter's "
+                         "traction control; commissioning needs supply.kind = \"foc\"")
+    off = params.replace(control={"active_damping": False})
+    nyquist = 0.5 / params.supply.T_s
+    ms = [m for m in modes(off) if 1.0 < m.frequency_Hz < nyquist and m.name.startswith(MECHANICAL)]
+    ms.sort(key=lambda m: (not m.name.startswith("axle"), -m.growth_rate))
+    for m in ms:
+        gain, arg = damper_sensitivity(off, m.eigenvalue, m.frequency_Hz)
+        if gain > REACHABLE:
+            phase = best_phase(params.replace(control={"active_damping": True,
+                                                       "damping_frequency": float(m.frequency_Hz)}), m, ms)
+            tuned = params.replace(control={"damping_frequency": float(m.frequency_Hz), "damping_phase": phase})
+            return tuned, m.name, m.frequency_Hz, gain
+    raise ValueError("the active damper reaches no oscillatory mechanical mode of this drive (every mode's "
+                     f"eigenvalue moves by less than {REACHABLE:g} 1/s per Nms/rad): nothing to commission")
+
+
+def _wrap(phase):
+    """``phase`` [°] in (−180, 180]."""
+    phase = (phase + 180.0) % 360.0 - 180.0
+    return 180.0 if phase == -180.0 else phase
+
+
+def same_mode(mode_list, target):
+    """The mode of ``mode_list`` (the drive with the damper) that is ``target`` (a mode without it): of those
+    of the same kind (name up to its first '-'), the nearest in frequency."""
+    kind = target.name.split("-")[0]
+    same = [m for m in mode_list if m.name.startswith(kind)] or mode_list
+    return min(same, key=lambda m: abs(m.frequency_Hz - target.frequency_Hz))
+
+
+def best_phase(params, target, modes_off):
+    """φ [°] of the fastest decay of the mode ``target`` (a mode of ``params`` without the damper, one of
+    ``modes_off``) with the damper of ``params`` (module docstring, step 2)."""
+    from .stability import modes
+    allowed = max(max((m.growth_rate for m in modes_off if m is not target), default=0.0), 0.0)
+
+    def cost(phase):
+        ms = modes(params.replace(control={"damping_phase": _wrap(phase)}))
+        hit = same_mode(ms, target)
+        worst_other = max((m.growth_rate for m in ms if m is not hit), default=-math.inf)
+        return hit.growth_rate + 10.0 * max(0.0, worst_other - allowed)
+
+    best = min(np.arange(-165.0, 180.1, 15.0), key=cost)
+    for step in (7.5, 3.75, 1.875):
+        best = min((best - step, best, best + step), key=cost)
+    return float(_wrap(best))
+
+
+__all__ = ["PROBE_GAIN", "best_phase", "same_mode", "commission_damper", "damper_sensitivity"]

@@ -1,0 +1,106 @@
+"""The active damper over the issue's range (docs/foc.md, "Active damping: the range"): the speed loop's
+operating point where it needs more torque than Eq. (4)'s law gives at zero creep, the commissioning's
+first-order sensitivity against the map, the commissioned damper at a light-wheel corner against a simulation
+with the reference model, and the claims matrix's column."""
+import math
+
+import numpy as np
+
+from models.analysis.damper_commissioning import PROBE_GAIN, commission_damper, damper_sensitivity, same_mode
+from models.analysis.stability import modes
+from models.parameters import loads_config
+from models.simulate import simulate
+from models.steady_state import SyncFrameModel
+from models.steady_state_sampled import foc_fixed_point
+
+FOC = ["supply.kind=\"foc\"", "supply.T_s=5e-4", "supply.alpha_c=400.0", "control.speed_control=true",
+       "control.v_ref=6.93", "control.antislip=false", 'initial.state="operating-point"', "control.T_demand=3000.0",
+       "drivetrain.k2=1.7e8", "drivetrain.k3=4.3e7"]  # runs/foc_active_damping.toml
+
+
+def _axle(mode_list):
+    return next(m for m in mode_list if m.name.startswith("axle"))
+
+
+def test_speed_loop_operating_point_at_v_ref_above_the_zero_creep_torque():
+    """s0 = 0.05: holding v_ref needs 2.56 kNm, above the 2.09 kNm the law gives at zero creep, so the torque
+    balances on the rising branch too; the sampled map's fixed point is the speed loop's: the wheels at
+    v_ref/r̄ as the drive measures them (χ·ω_motor at the sample, to 1e-9; the wheels themselves within the
+    sampling ripple, 1e-4), where the creep torques need 2.5-2.6 kNm through the gear (hand balance)."""
+    p = loads_config("", FOC + ["track.s0=0.05"])
+    y, _, _, res, m, _ = foc_fixed_point(p)
+    assert res < 1e-10
+    w = p.control.v_ref / p.mean_wheel_radius
+    assert abs(m.chi * y[4] - w) <= 1e-9 * w
+    assert abs(y[6] - w) <= 1e-4 * w and abs(y[7] - w) <= 1e-4 * w
+    model = SyncFrameModel(p)
+    T = model.chi * (model.creep_torque(w, "l") + model.creep_torque(w, "r"))
+    assert 2.5e3 < T < 2.6e3
+
+
+def test_first_order_sensitivity_predicts_a_third_phase():
+    """Re Δλ(φ) = K·|b|·cos(φ + arg b), |b| and arg b from the probes at 0° and 90°: at φ = 45° and 200° the
+    map's eigenvalue at the probe gain moves as this closed form says, to 3 % of K·|b|."""
+    p = loads_config("", FOC + ["track.s0=0.2"])
+    axle = _axle(modes(p))
+    b, arg = damper_sensitivity(p, axle.eigenvalue, axle.frequency_Hz)
+    assert b > 1e-4
+    for phase in (45.0, -160.0):
+        q = p.replace(control={"active_damping": True, "damping_gain": PROBE_GAIN,
+                               "damping_frequency": axle.frequency_Hz, "damping_phase": phase})
+        moved = same_mode(modes(q), axle).growth_rate - axle.growth_rate
+        predicted = PROBE_GAIN * b * math.cos(math.radians(phase) + arg)
+        assert abs(moved - predicted) <= 0.03 * PROBE_GAIN * b, (phase, moved, predicted)
+
+
+def test_symmetric_wheelset_commissioning_skips_the_axle_mode():
+    """Equal axle halves: the axle mode's sensitivity is the map's noise, so the damper is commissioned on a
+    mode it reaches (not the axle mode), and the axle mode's eigenvalue stays where it was (to 1e-6)."""
+    p = loads_config("", FOC + ["drivetrain.k2=6.9e7", "drivetrain.k3=6.9e7", "track.s0=0.2",
+                                "control.active_damping=true"])
+    off = modes(p.replace(control={"active_damping": False}))
+    axle = _axle(off)
+    b, _ = damper_sensitivity(p, axle.eigenvalue, axle.frequency_Hz)
+    assert b < 1e-8
+    tuned, name, _, _ = commission_damper(p)
+    assert not name.startswith("axle")
+    assert abs(_axle(modes(tuned)).eigenvalue - axle.eigenvalue) <= 1e-6 * abs(axle.eigenvalue)
+
+
+def test_commissioned_damper_at_the_light_wheel_corner_against_the_reference_model():
+    """Wheel inertias 0.7×, k2 1.3× (the axle mode at 145 Hz, where the fixed 122-Hz filter leaves it growing):
+    the commissioned damper's axle eigenvalue is negative, and a 2-s reference simulation from the operating
+    point decays at that rate (the twist's envelope at the mode's frequency, fitted over 0.3-1.5 s) within 5 %."""
+    p = loads_config("", FOC + ["track.s0=0.2", "drivetrain.k2=2.21e8", "drivetrain.I_kl=54.6", "drivetrain.I_kr=54.6",
+                                "control.active_damping=true", "simulation.t_end=2.0", "simulation.output_dt=2e-4",
+                                "initial.twist0=1e-4"])
+    fixed = same_mode(modes(p), _axle(modes(p.replace(control={"active_damping": False}))))
+    assert fixed.growth_rate > 0  # the fixed filter does not hold this corner
+    tuned = commission_damper(p)[0]
+    lam = same_mode(modes(tuned), fixed).eigenvalue
+    assert lam.real < -1.0
+    ts = simulate(tuned, "reference", progress=False).timeseries
+    t = np.asarray(ts["t"])
+    tw = np.asarray(ts["phi_wheel_l"]) - np.asarray(ts["phi_wheel_r"])
+    w, dt = lam.imag, t[1] - t[0]
+    n = int(round(10 * 2 * math.pi / w / dt))
+    t_w, env = [], []
+    for i0 in range(int(0.3 / dt), int(1.5 / dt), n):
+        tt, seg = t[i0:i0 + n], tw[i0:i0 + n]
+        A = np.column_stack([np.ones_like(tt), tt - tt[0], np.sin(w * tt), np.cos(w * tt)])
+        c = np.linalg.lstsq(A, seg, rcond=None)[0]
+        t_w.append(tt.mean())
+        env.append(math.hypot(c[2], c[3]))
+    rate = np.polyfit(t_w, np.log(env), 1)[0]
+    assert abs(rate - lam.real) <= 0.05 * abs(lam.real), (rate, lam.real)
+
+
+def test_matrix_column_commissions_the_damper_under_foc():
+    from models.analysis.matrix import MODEL_VARIANTS, _resolve
+    names = [v[0] for v in MODEL_VARIANTS]
+    assert names.index("active damping") == names.index("FOC") + 1
+    base = loads_config("", [])
+    over = dict((n, o) for n, _, o in MODEL_VARIANTS)
+    foc, damped = _resolve(base, "FOC", over["FOC"]), _resolve(base, "active damping", over["active damping"])
+    assert damped.control.active_damping and damped.control.damping_commissioning
+    assert damped.replace(control={"active_damping": False, "damping_commissioning": False}) == foc
