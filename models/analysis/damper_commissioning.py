@@ -10,9 +10,11 @@ drive-train damper from a measured resonance and a phase test.
    unit gain and set phase at its centre), so Re Δλ(φ) = K·|b|·cos(φ + arg b); two small-gain probes of the
    map at φ = 0° and 90° give |b| and arg b (the eigenvalue sensitivity to a feedback gain, measured on the
    map; first-order perturbation of a simple eigenvalue), and |b| must exceed :data:`REACHABLE`.
-2. The phase: the one of the fastest decay of the target at the working gain ``control.damping_gain``,
-   stepped over the circle in 15° and refined to 1.9° (a phase test on the drive: set φ, measure the decay),
-   penalised where another mode grows faster than the fastest one without the damper. The first-order phase
+2. The phase at the working gain ``control.damping_gain``: stepped over the circle in 15° and refined to
+   1.9° (a phase test on the drive: set φ, measure the decay), the one where the fastest of the modes the
+   damper moves grows slowest (the target, and a mode of the filter that couples with it: near f0 they can
+   hybridise, and the target's own decay alone would pick a phase that leaves its partner growing). The
+   first-order phase
    180° − arg b is not used: at the working gain the filter's own poles (near f0) couple with the mode and the
    best phase moves (measured on the off-centre wheelset: 114° first-order, −2.6 1/s; 165° at K_d = 4000,
    −6.8 1/s; docs/foc.md).
@@ -93,17 +95,23 @@ def same_mode(mode_list, target):
     return min(same, key=lambda m: abs(m.frequency_Hz - target.frequency_Hz))
 
 
+def changed_modes(mode_list, modes_off):
+    """The modes of ``mode_list`` (the drive with the damper) that the damper moved: those without an eigenvalue
+    of ``modes_off`` within 1e-3·|λ| + 1e-3 1/s (a mode it cannot reach stays to the map's noise, ~1e-9·|λ|)."""
+    off = np.array([m.eigenvalue for m in modes_off])
+    return [m for m in mode_list if np.min(np.abs(off - m.eigenvalue)) > 1e-3 * abs(m.eigenvalue) + 1e-3]
+
+
 def best_phase(params, target, modes_off):
-    """φ [°] of the fastest decay of the mode ``target`` (a mode of ``params`` without the damper, one of
-    ``modes_off``) with the damper of ``params`` (module docstring, step 2)."""
+    """φ [°] with the damper of ``params`` (module docstring, step 2): the lowest largest growth rate of the
+    modes the damper moves (the target, and any mode its filter couples with it), then the target's."""
     from .stability import modes
-    allowed = max(max((m.growth_rate for m in modes_off if m is not target), default=0.0), 0.0)
 
     def cost(phase):
         ms = modes(params.replace(control={"damping_phase": _wrap(phase)}))
-        hit = same_mode(ms, target)
-        worst_other = max((m.growth_rate for m in ms if m is not hit), default=-math.inf)
-        return hit.growth_rate + 10.0 * max(0.0, worst_other - allowed)
+        moved = changed_modes(ms, modes_off)
+        return (max((m.growth_rate for m in moved), default=-math.inf)
+                + 0.01 * same_mode(ms, target).growth_rate)
 
     best = min(np.arange(-165.0, 180.1, 15.0), key=cost)
     for step in (7.5, 3.75, 1.875):
@@ -111,4 +119,4 @@ def best_phase(params, target, modes_off):
     return float(_wrap(best))
 
 
-__all__ = ["PROBE_GAIN", "best_phase", "same_mode", "commission_damper", "damper_sensitivity"]
+__all__ = ["PROBE_GAIN", "best_phase", "changed_modes", "same_mode", "commission_damper", "damper_sensitivity"]
