@@ -142,7 +142,9 @@ class TractionControl:
     damping_commissioning: bool = param(False, "–", "True: before the run, damping_frequency and damping_phase are "
                                         "set to this drive from its sampled map without the damper (the axle "
                                         "mode's frequency, the phase of its fastest decay at damping_gain; "
-                                        "models.analysis.damper_commissioning); the run's config records them")
+                                        "models.analysis.damper_commissioning, called by wheelset-drive simulate "
+                                        "and the studies; simulate() refuses it uncommissioned); the run's config "
+                                        "records them")
 
     def __post_init__(self):
         check_fields("control", self)

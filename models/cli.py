@@ -28,6 +28,9 @@ def cmd_simulate(args) -> int:
         check_run(p, params.simulation.solver, allow_large=args.allow_large,
                   stream_dir=out_dir if p is params else None, emit=False)
     out_dir.mkdir(parents=True, exist_ok=True)
+    if not hasattr(params, "axles"):  # an active damper to be commissioned to this drive (control.damping_commissioning)
+        from .analysis.damper_commissioning import commissioned
+        params = commissioned(params)
     try:
         result = simulate(params, progress=not args.quiet, allow_large=args.allow_large,
                           timeseries_path=out_dir / "timeseries.csv")

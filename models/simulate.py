@@ -11,19 +11,19 @@ __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
 
 def _check_damping(params):
-    """The active damper commissioned to the drive when asked (``control.damping_commissioning``, then recorded
-    in the returned params with the flag off); one that destabilises the sampled drive is refused
-    (``models.steady_state_sampled``). Returns the params to run."""
+    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``); one
+    still to be commissioned (``control.damping_commissioning``) too: the studies and the command line
+    commission it first (``models.analysis.damper_commissioning.commissioned``)."""
     from .steady_state_sampled import check_active_damping
     c = params.control
+    if params.foc and c.active_damping and c.damping_commissioning:
+        raise ConfigError("control.damping_commissioning = true: the damper is commissioned before the run by "
+                          "models.analysis.damper_commissioning.commissioned(params) (wheelset-drive simulate and "
+                          "the studies do it); simulate() runs a damper as given")
     try:
-        if params.foc and c.active_damping and c.damping_commissioning:
-            from .analysis.damper_commissioning import commission_damper
-            params = commission_damper(params)[0].replace(control={"damping_commissioning": False})
         check_active_damping(params)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
-    return params
 
 
 def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
@@ -63,7 +63,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     if is_drive:
         path = Path(timeseries_path) if timeseries_path is not None else None
         check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
-        params = _check_damping(params)
+        _check_damping(params)
         flags, stream_to = check.summary_flags, path if check.stream else None
     else:
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags

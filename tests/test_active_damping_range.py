@@ -115,3 +115,12 @@ def test_matrix_column_commissions_the_damper_under_foc():
     foc, damped = _resolve(base, "FOC", over["FOC"]), _resolve(base, "active damping", over["active damping"])
     assert damped.control.active_damping and damped.control.damping_commissioning
     assert damped.replace(control={"active_damping": False, "damping_commissioning": False}) == foc
+
+
+def test_uncommissioned_damper_is_refused_by_simulate():
+    import pytest
+
+    from models.parameters import ConfigError
+    p = loads_config("", FOC + ["track.s0=0.2", "control.active_damping=true", "control.damping_commissioning=true"])
+    with pytest.raises(ConfigError, match=r"control\.damping_commissioning = true: the damper is commissioned"):
+        simulate(p, "reference", progress=False)

@@ -81,6 +81,16 @@ def commission_damper(params):
                      f"eigenvalue moves by less than {REACHABLE:g} 1/s per Nms/rad): nothing to commission")
 
 
+def commissioned(params):
+    """``params`` to run: with ``control.damping_commissioning`` on an FOC drive with the damper, f0 and φ
+    commissioned (:func:`commission_damper`) and the flag off (the config then records them); otherwise as
+    given."""
+    c = params.control
+    if not (params.foc and c.active_damping and c.damping_commissioning):
+        return params
+    return commission_damper(params)[0].replace(control={"damping_commissioning": False})
+
+
 def _wrap(phase):
     """``phase`` [°] in (−180, 180]."""
     phase = (phase + 180.0) % 360.0 - 180.0
@@ -119,4 +129,5 @@ def best_phase(params, target, modes_off):
     return float(_wrap(best))
 
 
-__all__ = ["PROBE_GAIN", "best_phase", "changed_modes", "same_mode", "commission_damper", "damper_sensitivity"]
+__all__ = ["PROBE_GAIN", "best_phase", "changed_modes", "commission_damper", "commissioned", "damper_sensitivity",
+           "same_mode"]

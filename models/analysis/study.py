@@ -30,8 +30,9 @@ class VariantOutcome:
 def _run_one(args):
     name, base, overrides, solver = args
     from ..simulate import SimulationDiverged, simulate
+    from .damper_commissioning import commissioned
     try:
-        params = base.replace(**overrides)
+        params = commissioned(base.replace(**overrides))  # an active damper set to this variant's drive
         return VariantOutcome(name, overrides, simulate(params, solver, progress=False))
     except SimulationDiverged as exc:
         return VariantOutcome(name, overrides, exc.result, str(exc))
