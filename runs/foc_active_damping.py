@@ -34,9 +34,9 @@ FACTORS = (0.7, 1.0, 1.3)  # ±30 % in k2 and in the wheel inertias I_kl = I_kr
 def robustness_table(params, s0s=S0S, factors=FACTORS):
     """Rows over s0 × k2 × wheel inertias (each ×0.7, 1, 1.3) of the sampled map: the axle mode's frequency and
     growth rate without the damper, with the .toml's fixed filter and with the damper commissioned to that
-    drive (``models.analysis.damper_commissioning``: f0 at its axle mode, the phase of the fastest decay at
-    the .toml's gain), and the fastest other mode in each case [Hz, 1/s]."""
-    from models.analysis.damper_commissioning import commission_damper, same_mode
+    drive (``models.analysis.damper_commissioning``: f0 at its axle mode, the phase of its fastest decay at
+    the .toml's gain), and the fastest other mode in each case [Hz, 1/s] (:func:`point_row`)."""
+    from models.analysis.damper_commissioning import commission_damper
     rows = []
     d = params.drivetrain
     for s0 in s0s:
@@ -44,20 +44,29 @@ def robustness_table(params, s0s=S0S, factors=FACTORS):
             for fi in factors:
                 p = params.replace(track={"s0": s0}, drivetrain={"k2": fk * d.k2, "I_kl": fi * d.I_kl,
                                                                  "I_kr": fi * d.I_kr})
-                off = modes(p.replace(control={"active_damping": False}))
-                axle = next(m for m in off if m.name.startswith("axle"))
-                tuned = commission_damper(p)[0]
-                row = [s0, fk, fi, axle.frequency_Hz, axle.growth_rate, _fastest_other(off, axle)]
-                for q in (p, tuned):
-                    ms = modes(q)
-                    hit = same_mode(ms, axle)
-                    row += [hit.growth_rate, _fastest_other(ms, hit)]
-                rows.append(row + [tuned.control.damping_frequency, tuned.control.damping_phase])
+                rows.append([s0, fk, fi] + point_row(p, commission_damper(p)[0]))
     return rows
 
 
-def _fastest_other(mode_list, mode):
-    return max(m.growth_rate for m in mode_list if m is not mode)
+def point_row(p, tuned):
+    """[axle frequency, its growth rate undamped, the fastest other's; with ``p``'s damper: the axle mode's, the
+    fastest other's; with ``tuned``'s: the same; tuned's f0 and φ]. With a damper the axle mode's growth rate is
+    the largest of the modes the damper moved within ±25 % of its frequency (the axle mode and a filter mode
+    that can hybridise with it), the other modes' the largest of the rest."""
+    from models.analysis.damper_commissioning import changed_modes, same_mode
+    off = modes(p.replace(control={"active_damping": False}))
+    axle = next(m for m in off if m.name.startswith("axle"))
+    row = [axle.frequency_Hz, axle.growth_rate, _fastest_other(off, [axle])]
+    for q in (p, tuned):
+        ms = modes(q)
+        near = [m for m in changed_modes(ms, off) if abs(m.frequency_Hz / axle.frequency_Hz - 1.0) < 0.25]
+        near = near or [same_mode(ms, axle)]
+        row += [max(m.growth_rate for m in near), _fastest_other(ms, near)]
+    return row + [tuned.control.damping_frequency, tuned.control.damping_phase]
+
+
+def _fastest_other(mode_list, taken):
+    return max(m.growth_rate for m in mode_list if all(m is not t for t in taken))
 
 
 def write_robustness(rows, out):
