@@ -142,8 +142,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="out/foc_active_damping", help="output folder")
     ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
-    ap.add_argument("--robustness", action="store_true", help="also the range study (robustness.csv, ≈ 35 min on a loaded machine): "
-                    "s0 × k2 × wheel inertias, the fixed and the commissioned damper")
+    ap.add_argument("--robustness", action="store_true", help="also the range study (robustness.csv, ≈ 35 min on "
+                    "a loaded machine): s0 × k2 × wheel inertias, the fixed and the commissioned damper")
     args = ap.parse_args(argv)
     out = Path(args.out)
     prepare_out(out, args.force, inputs=[HERE / "foc_active_damping.toml"])
