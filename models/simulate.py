@@ -12,8 +12,15 @@ __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
 
 def _check_damping(params):
-    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``)."""
+    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``); one
+    still to be commissioned (``control.damping_commissioning``) too: the studies and the command line
+    commission it first (``models.analysis.damper_commissioning.commissioned``)."""
     from .steady_state_sampled import check_active_damping
+    c = params.control
+    if params.foc and c.active_damping and c.damping_commissioning:
+        raise ConfigError("control.damping_commissioning = true: the damper is commissioned before the run by "
+                          "models.analysis.damper_commissioning.commissioned(params) (wheelset-drive simulate and "
+                          "the studies do it); simulate() runs a damper as given")
     try:
         check_active_damping(params)
     except ValueError as exc:
