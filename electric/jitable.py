@@ -3,7 +3,8 @@
 :func:`~electric.current_control.foc_step`, :func:`~electric.traction_control.traction_step` and
 :func:`~electric.inverter.pwm_voltage` (and :func:`~electric.current_control.torque_capability`, the machine's
 envelope that the caller passes from the current loop's constants to traction control) are plain Python built from steps of one purpose each, in the rooms
-``current_control``, ``traction_control``, ``antislip``, ``readhesion`` and ``inverter``. A function that numba compiles may
+``current_control``, ``traction_control``, ``antislip``, ``readhesion`` and ``inverter`` (and the motor's
+main-flux saturation, ``saturation``, that ``electric.motor.park_didt`` calls). A function that numba compiles may
 call only functions numba knows, so importing this module registers every such step with numba's public
 ``numba.extending.register_jitable`` (each room lists its steps in ``HOT_PATH``); the steps stay ordinary
 functions for the Python callers (the Exudyn controller, the scripts' wrappers). The registering lives here,
@@ -16,14 +17,14 @@ from __future__ import annotations
 
 from numba.extending import register_jitable
 
-from . import active_damping, antislip, current_control, inverter, readhesion, traction_control
+from . import active_damping, antislip, current_control, inverter, readhesion, saturation, traction_control
 from .current_control import foc_step, torque_capability
 from .inverter import pwm_voltage
 from .traction_control import traction_step
 
 #: every step the three functions call, registered once (on this module's first import)
 STEPS = (current_control.HOT_PATH + traction_control.HOT_PATH + antislip.HOT_PATH + active_damping.HOT_PATH
-         + inverter.HOT_PATH + readhesion.HOT_PATH)
+         + inverter.HOT_PATH + readhesion.HOT_PATH + saturation.HOT_PATH)
 for _step in STEPS:
     register_jitable(_step)
 

@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from . import saturation as _sat
 from .fieldspec import PLAIN_TYPES, check_fields, documented, param
 
 
@@ -41,6 +42,14 @@ class MotorConstants(NamedTuple):
     g_s: float      # entries of L⁻¹: Lrr/det, M/det, Lss/det [1/H]
     g_m: float
     g_r: float
+    # main-flux saturation (electric.saturation); sat_n = 0: linear, the fields below unused
+    sat_n: int = 0                      # nodes of the magnetising curve, the origin included
+    sat_i: tuple = (0.0,) * (_sat.N_CURVE + 1)    # the nodes' |i_m| [A]
+    sat_psi: tuple = (0.0,) * (_sat.N_CURVE + 1)  # the nodes' |ψ_m| [Vs]
+    sat_d: tuple = (0.0,) * (_sat.N_CURVE + 1)    # the nodes' slopes dψ_m/di_m [H]
+    L_sigma_s: float = 0.0              # αβ stator leakage Lss − M = Ls − Lm [H]
+    L_sigma_r: float = 0.0              # αβ rotor leakage Lrr − M = Lr − Lm [H]
+    g_sigma: float = 0.0                # 1/L_sigma_s + 1/L_sigma_r [1/H]
 
 
 def supply_voltage(t, k):
@@ -54,8 +63,11 @@ def park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
 
     ``(u_alpha, u_beta)`` is the stator voltage [V] (:func:`supply_voltage` for the direct-on-line
     supply), ``omega`` the rotor's mechanical speed φ̇₁ [rad/s]. Returns a 4-tuple [A/s]. ``L⁻¹``
-    enters through its three distinct entries ``g_s, g_m, g_r``; nothing else is allocated.
+    enters through its three distinct entries ``g_s, g_m, g_r``; nothing else is allocated. With main-flux
+    saturation (``k.sat_n > 0``) it is :func:`electric.saturation.saturated_didt`.
     """
+    if k.sat_n > 0:
+        return _sat.saturated_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k)
     p_omega = k.p * omega
     M = k.M
     Lrr = k.Lrr
@@ -74,7 +86,11 @@ def park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
 
 
 def park_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
-    """Electromagnetic torque M_s of Eq. (6) [Nm]: 3/2·p·Lm·(i_β^s·i_d^r − i_α^s·i_q^r)."""
+    """Electromagnetic torque M_s of Eq. (6) [Nm]: 3/2·p·Lm·(i_β^s·i_d^r − i_α^s·i_q^r); with saturation the
+    secant main inductance L_m(|i_s + i_r|) in place of 3/2·Lm (``electric.saturation``)."""
+    if k.sat_n > 0:
+        return k.p * _sat.secant_inductance(i_s_alpha + i_r_d, i_s_beta + i_r_q, k) * (i_s_beta * i_r_d
+                                                                                       - i_s_alpha * i_r_q)
     return k.p * k.M * (i_s_beta * i_r_d - i_s_alpha * i_r_q)
 
 
@@ -111,6 +127,16 @@ class InductionMotor:
                                  "current); 0 = not given", ge=0)
     rated_voltage: float = param(0.0, "V", "rated voltage, RMS line to line (|u| of the power-invariant space "
                                  "vector); 0 = not given", ge=0)
+    # main-flux saturation (electric.saturation, docs/saturation.md); the default is the paper's linear circuit
+    saturation: str = param("linear", "–", "\"linear\": the main inductance is 3/2·Lm at every current (the paper); "
+                            "\"curve\": the main flux follows the magnetising curve magnetising_current, "
+                            "magnetising_flux (Levi's main-flux saturation, leakages constant)",
+                            choices=("linear", "curve"))
+    magnetising_current: tuple = param((), "A", "the curve's |i_m| = |i_s + i_r| (power-invariant αβ, as the "
+                                       "currents) after the origin, rising; with saturation = \"curve\"",
+                                       allowed=f"1 to {_sat.N_CURVE} rising numbers > 0")
+    magnetising_flux: tuple = param((), "Vs", "the curve's main flux |ψ_m| at those currents, rising; the first "
+                                    "point on ψ = 3/2·Lm·i (within 0.1 %)", allowed="rising numbers > 0")
     k: MotorConstants = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -127,8 +153,32 @@ class InductionMotor:
                 f"physical machines have Ls > Lm and Lr > Lm (positive leakage)")
         k = MotorConstants(Rs=float(self.Rs), Rr=float(self.Rr), p=float(self.pole_pairs), M=M, Lss=Lss, Lrr=Lrr,
                            u_amp=math.sqrt(1.5) * self.U, omega_e=2.0 * math.pi * self.f_supply,
-                           g_s=Lrr / det, g_m=M / det, g_r=Lss / det)
+                           g_s=Lrr / det, g_m=M / det, g_r=Lss / det, **self._saturation_constants(M))
         object.__setattr__(self, "k", k)
+
+    def _saturation_constants(self, M):
+        """The curve's fields of :class:`MotorConstants` (none with ``saturation = "linear"``); refuses a curve
+        with the wrong saturation, one that is not monotonic or misses the linear inductance at low current."""
+        points = {}
+        for name in ("magnetising_current", "magnetising_flux"):
+            value = getattr(self, name)
+            if not isinstance(value, (list, tuple)) or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                raise ValueError(f"motor.{name} = {value!r}: must be a list of numbers")
+            points[name] = tuple(float(v) for v in value)
+            object.__setattr__(self, name, points[name])
+        if self.saturation == "linear":
+            if points["magnetising_current"] or points["magnetising_flux"]:
+                raise ValueError(f"motor.magnetising_current / magnetising_flux given with motor.saturation = "
+                                 f"\"linear\": set motor.saturation = \"curve\" to use the curve, or leave them out")
+            return {}
+        if not (self.Ls > self.Lm and self.Lr > self.Lm):
+            raise ValueError(f"motor.saturation = \"curve\" with Ls={self.Ls!r}, Lr={self.Lr!r}, Lm={self.Lm!r}: "
+                             f"the saturated model needs positive leakages Ls > Lm and Lr > Lm")
+        n, x, y, d = _sat.curve_nodes(M, points["magnetising_current"], points["magnetising_flux"])
+        L_s, L_r = self.Ls - self.Lm, self.Lr - self.Lm
+        return dict(sat_n=n, sat_i=x, sat_psi=y, sat_d=d, L_sigma_s=L_s, L_sigma_r=L_r,
+                    g_sigma=1.0 / L_s + 1.0 / L_r)
 
     # -- derived quantities --------------------------------------------------------------------
     @property
@@ -170,7 +220,9 @@ class InductionMotor:
         return park_power(u_alpha, u_beta, currents[0], currents[1])
 
     def magnetic_energy(self, currents):
-        """½·iᵀ·L·i [J]."""
+        """½·iᵀ·L·i [J]; with saturation the field energy of ``electric.saturation.magnetic_energy``."""
+        if self.k.sat_n > 0:
+            return _sat.magnetic_energy(currents, self.k)
         ia, ib, ird, irq = currents
         Lss, Lrr, M = self.k.Lss, self.k.Lrr, self.k.M
         return 0.5 * (Lss * (ia * ia + ib * ib) + Lrr * (ird * ird + irq * irq)) + M * (ia * ird + ib * irq)
@@ -185,8 +237,12 @@ class InductionMotor:
             √(3/2)·U = (Rs + jω_e·Lss)·I_s + jω_e·M·I_r
             0        = j(ω_e − p·ω)·(M·I_s + Lrr·I_r) + Rr·I_r
 
-        which is solved here in closed form, independently of the time integration.
+        which is solved here in closed form, independently of the time integration. With saturation the
+        circuit is the same with the main inductance L_m(|I_s + I_r|), found by bisection
+        (``electric.saturation.saturated_phasors``).
         """
+        if self.k.sat_n > 0:
+            return _sat.saturated_phasors(self.k, self.omega_e, self.omega_e - self.pole_pairs * omega)
         Lss, Lrr, M = self.k.Lss, self.k.Lrr, self.k.M
         we = self.omega_e
         slip_w = we - self.pole_pairs * omega          # rotor-frame (slip) frequency
