@@ -148,6 +148,15 @@ def derived_columns(params, t, states, creep_torques=None, voltages=None, T_ref=
         return _derived(params, t, states, creep_torques, voltages, T_ref)
 
 
+def _main_inductance(k, ima, imb):
+    """3/2·Lm, or with main-flux saturation the secant inductance at each row's magnetising current (as
+    electric.park_torque)."""
+    if k.sat_n == 0:
+        return k.M
+    from electric.saturation import secant_inductance
+    return np.array([secant_inductance(a, b, k) for a, b in zip(ima.tolist(), imb.tolist())])
+
+
 def _derived(params, t, states, creep_torques, voltages, T_ref):
     n = t.shape[0]
     out = np.empty((n, len(COLUMNS)))
@@ -157,7 +166,7 @@ def _derived(params, t, states, creep_torques, voltages, T_ref):
     out[:, INDEX["twist"]] = states[:, 2] - states[:, 3]
     k = params.motor.k
     ia, ib, ird, irq = (states[:, j] for j in range(8, 12))
-    out[:, INDEX["T_motor"]] = k.p * k.M * (ib * ird - ia * irq)  # Eq. (6), as electric.park_torque
+    out[:, INDEX["T_motor"]] = k.p * _main_inductance(k, ia + ird, ib + irq) * (ib * ird - ia * irq)  # Eq. (6)
     if voltages is None:
         wt = k.omega_e * t
         ua, ub = k.u_amp * np.cos(wt), k.u_amp * np.sin(wt)  # Eq. (5), the line supply

@@ -14,6 +14,7 @@ from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import LoadCoordinate, NodeGenericODE1, NodeGenericODE2, ObjectGenericODE1, ObjectGenericODE2
 
 from electric.motor import park_torque
+from electric.saturation import saturated_didt
 
 from ..results import CURRENT_LIMIT, OMEGA_LIMIT
 
@@ -48,10 +49,13 @@ def _add_motor_charges(mbs, params, items, n_rotor, currents0):
     matrix as mass matrix (the Lagrange form of the circuit equations). One ``ObjectGenericODE2`` on the
     rotor node and a ``NodeGenericODE2`` of charges carries Eqs. (5)–(7); its force function reads only
     its own nodes (rotor speed, currents), so it can be an Exudyn symbolic user function, evaluated in
-    C++. A fifth unit-mass coordinate with force p_el integrates Eq. (7): its velocity is ∫p_el dt."""
+    C++. A fifth unit-mass coordinate with force p_el integrates Eq. (7): its velocity is ∫p_el dt.
+    With main-flux saturation the inductance depends on the currents: the mass matrix of the charges is
+    then the identity and the force is di/dt itself (:func:`_symbolic_saturated_didt`)."""
     km = params.motor.k
     Rs, Rr, p, M, Lrr, u_amp, omega_e = km.Rs, km.Rr, km.p, km.M, km.Lrr, km.u_amp, km.omega_e
-    L = params.motor.inductance_matrix()
+    saturated = km.sat_n > 0
+    L = np.eye(4) if saturated else params.motor.inductance_matrix()
     n_motor = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * 5, initialCoordinates=[0.0] * 5,
                                           initialCoordinates_t=list(currents0) + [0.0],
                                           numberOfODE2Coordinates=5, name=items.name + ".motor"))
@@ -69,6 +73,9 @@ def _add_motor_charges(mbs, params, items, n_rotor, currents0):
             ub = u_amp * esym.sin(omega_e * t)
         else:
             ua, ub = items.controller.symbolic_voltage(t)
+        if saturated:
+            L_m, d_i = _symbolic_saturated_didt(ua, ub, ia, ib, ird, irq, omega, km)
+            return [p * L_m * (ib * ird - ia * irq), *d_i, ua * ia + ub * ib]
         p_omega = p * omega
         return [p * M * (ib * ird - ia * irq),                                  # Eq. (6) on the rotor
                 ua - Rs * ia, ub - Rs * ib,                                     # Eq. (5), u − R(φ̇₁)·i
@@ -79,6 +86,53 @@ def _add_motor_charges(mbs, params, items, n_rotor, currents0):
     items.symbolic.append(uf)
     items.objects["motor"] = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[n_rotor, n_motor], massMatrix=mass,
                                                              forceUserFunction=uf, name=items.name + ".motor"))
+
+
+def _symbolic_main_flux(i_m, k):
+    """(L_m, L_d) of ``electric.saturation.main_flux`` as symbolic expressions of ``i_m``: its segments
+    chosen by nested ``IfThenElse`` (the first segment outermost, beyond the last point innermost)."""
+    n, x, y, d = k.sat_n, k.sat_i, k.sat_psi, k.sat_d
+    last = n - 1
+    L_m = (y[last] + d[last] * (i_m - x[last])) / i_m
+    L_d = esym.Real(d[last])
+    for j in reversed(range(last)):
+        h = x[j + 1] - x[j]
+        t = (i_m - x[j]) / h
+        t2 = t * t
+        dy = y[j + 1] - y[j]
+        L_d_j = (6.0 * t2 - 6.0 * t) * (-dy / h) + (3.0 * t2 - 4.0 * t + 1.0) * d[j] + (3.0 * t2 - 2.0 * t) * d[j + 1]
+        if j == 0:
+            L_m_j = ((t2 - 2.0 * t + 1.0) * (h * d[0]) + t * (3.0 - 2.0 * t) * y[1] + t * (t - 1.0) * (h * d[1])) / h
+        else:
+            t3 = t2 * t
+            L_m_j = ((2.0 * t3 - 3.0 * t2 + 1.0) * y[j] + (t3 - 2.0 * t2 + t) * (h * d[j])
+                     + (3.0 * t2 - 2.0 * t3) * y[j + 1] + (t3 - t2) * (h * d[j + 1])) / i_m
+        inside = i_m < x[j + 1]
+        L_m = esym.IfThenElse(inside, L_m_j, L_m)
+        L_d = esym.IfThenElse(inside, L_d_j, L_d)
+    return L_m, L_d
+
+
+def _symbolic_saturated_didt(ua, ub, ia, ib, ird, irq, omega, k):
+    """(L_m, di/dt) of ``electric.saturation.saturated_didt``, the same operations as symbolic expressions."""
+    ima = ia + ird
+    imb = ib + irq
+    im2 = ima * ima + imb * imb
+    L_m, L_d = _symbolic_main_flux(esym.sqrt(im2), k)
+    Ls_s, Ls_r, g = k.L_sigma_s, k.L_sigma_r, k.g_sigma
+    p_omega = k.p * omega
+    vs_a = ua - k.Rs * ia
+    vs_b = ub - k.Rs * ib
+    vr_a = -k.Rr * ird - p_omega * (Ls_r * irq + L_m * imb)
+    vr_b = -k.Rr * irq + p_omega * (Ls_r * ird + L_m * ima)
+    w_a = vs_a / Ls_s + vr_a / Ls_r
+    w_b = vs_b / Ls_s + vr_b / Ls_r
+    K_m = L_m / (1.0 + g * L_m)
+    K_d = L_d / (1.0 + g * L_d)
+    c = esym.IfThenElse(im2 > 0.0, (K_d - K_m) * (ima * w_a + imb * w_b) / im2, esym.Real(0.0))
+    dpsi_a = K_m * w_a + c * ima
+    dpsi_b = K_m * w_b + c * imb
+    return L_m, [(vs_a - dpsi_a) / Ls_s, (vs_b - dpsi_b) / Ls_s, (vr_a - dpsi_a) / Ls_r, (vr_b - dpsi_b) / Ls_r]
 
 
 def _add_motor(mbs, params, items, n_rotor, currents0):
@@ -99,6 +153,7 @@ def _add_motor(mbs, params, items, n_rotor, currents0):
 
     Rs, Rr, p, M, Lrr, g_s, g_m, g_r = km.Rs, km.Rr, km.p, km.M, km.Lrr, km.g_s, km.g_m, km.g_r
     pM = p * M
+    saturated = km.sat_n > 0
 
     def motor_rhs(mbs, t, itemNumber, q):
         """Eq. (5) for di/dt, and dE/dt = p_el (Eq. 7); leaves Eq. (6)'s torque for the rotor load.
@@ -119,6 +174,13 @@ def _add_motor(mbs, params, items, n_rotor, currents0):
             ub = u_amp * sin(we_t)
         else:
             ua, ub = ctrl.voltage(t)
+        if saturated:  # electric.saturation: di/dt and the torque with the secant main inductance
+            d0, d1, d2, d3 = saturated_didt(ua, ub, ia, ib, ird, irq, omega, km)
+            cache[0] = t
+            cache[1] = park_torque(ia, ib, ird, irq, km)
+            result = [d0, d1, d2, d3, ua * ia + ub * ib]
+            last[0], last[1], last[2], last[3] = t, q, result, (ctrl.version if ctrl is not None else -1)
+            return result
         p_omega = p * omega
         r1 = ua - Rs * ia
         r2 = ub - Rs * ib
