@@ -1,7 +1,7 @@
 """Energy balance of a run, from its time series alone.
 
 The electric input ∫p_el dt (Eq. 7) equals the resistive losses, the change in magnetic energy
-½iᵀLi, the creep work Σ∫T_creep·ω dt, the damper losses ∫φ̇ᵀCφ̇ dt and the change in kinetic and
+½iᵀLi (with main-flux saturation the field energy of the magnetising curve), the creep work Σ∫T_creep·ω dt, the damper losses ∫φ̇ᵀCφ̇ dt and the change in kinetic and
 elastic energy ½φ̇ᵀIφ̇ + ½φᵀKφ. A wrong sign or factor anywhere in Eqs. (1)–(6) breaks it. With creep
 relaxation T_creep is the lagged torque that acts on the wheel, so the balance holds as it stands.
 
@@ -43,7 +43,10 @@ def energy_balance(ts: TimeSeries, params) -> dict:
         e_in = trapezoid(ts["p_el"], t)
     p_res = m.Rs * (currents[:, 0] ** 2 + currents[:, 1] ** 2) + m.Rr * (currents[:, 2] ** 2 + currents[:, 3] ** 2)
     e_res = trapezoid(p_res, t)
-    e_mag = 0.5 * quad(L, currents)
+    if m.k.sat_n > 0:  # main-flux saturation: the field energy of the magnetising curve (electric.saturation)
+        e_mag = np.array([m.magnetic_energy(tuple(row)) for row in currents[[0, -1]].tolist()])
+    else:
+        e_mag = 0.5 * quad(L, currents)
     e_creep = trapezoid(ts["T_creep_l"] * ts["omega_wheel_l"] + ts["T_creep_r"] * ts["omega_wheel_r"], t)
     e_damp = trapezoid(quad(C, omega), t)
     e_mech = 0.5 * quad(I, omega) + 0.5 * quad(K, phi)

@@ -31,6 +31,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from electric.motor import park_torque
+from electric.saturation import sync_frame_didt
+
 from .adhesion import law_dmu
 from .contact import (WheelLaws, creep_speed, law_value, origin_slope, regularized_slope, running_resistance,
                       slope_relaxation_length)
@@ -118,6 +121,7 @@ class SyncFrameModel:
         self.Linv = np.linalg.inv(self.L)
         self.v = np.array([math.sqrt(1.5) * m.U, 0.0, 0.0, 0.0])
         self.R = np.diag([m.Rs, m.Rs, m.Rr, m.Rr])
+        self.km = m.k  # with main-flux saturation (k.sat_n > 0) the motor rows are electric.saturation's
 
     def omega_matrix(self, omega1):
         Jr = np.array([[0.0, -1.0], [1.0, 0.0]])
@@ -127,6 +131,8 @@ class SyncFrameModel:
         return W
 
     def torque(self, I):
+        if self.km.sat_n > 0:
+            return park_torque(I[0], I[1], I[2], I[3], self.km)
         return self.p * self.M * (I[1] * I[2] - I[0] * I[3])
 
     def speed(self, x):
@@ -207,7 +213,10 @@ class SyncFrameModel:
         f[4] = (clutch - chi * axle_l - chi * axle_r) / self.J[1]
         f[5] = (axle_l - T_l) / self.J[2]
         f[6] = (axle_r - T_r) / self.J[3]
-        f[7:11] = self.Linv @ (self.v - (self.R + self.omega_matrix(w1) @ self.L) @ I)
+        if self.km.sat_n > 0:
+            f[7:11] = sync_frame_didt(self.km, self.v, I, w1, self.we)
+        else:
+            f[7:11] = self.Linv @ (self.v - (self.R + self.omega_matrix(w1) @ self.L) @ I)
         if self.i_V is not None:
             r_l, r_r = self.wheels["l"][0], self.wheels["r"][0]
             f[self.i_V] = (T_l / r_l + T_r / r_r - self.resistance(V)) / self.mass
@@ -276,7 +285,23 @@ class SyncFrameModel:
         dW = np.zeros((4, 4))
         dW[2:4, 2:4] = -self.p * np.array([[0.0, -1.0], [1.0, 0.0]])
         Jm[7:11, 3] = -self.Linv @ (dW @ self.L @ I)
+        if self.km.sat_n > 0:
+            self._saturated_motor_rows(x, Jm)
         return Jm
+
+    def _saturated_motor_rows(self, x, Jm):
+        """With main-flux saturation: the motor's rows (di/dt by the currents and ω1) and the torque's
+        derivatives by the currents, by central differences of :meth:`rhs` (the saturated equations,
+        electric.saturation); they hold the dynamic inductance along i_m and the secant one across it."""
+        for j in (3, 7, 8, 9, 10):
+            step = 1e-6 * max(1.0, abs(x[j]))
+            up, down = x.copy(), x.copy()
+            up[j] += step
+            down[j] -= step
+            df = (self.rhs(up) - self.rhs(down)) / (2.0 * step)
+            Jm[7:11, j] = df[7:11]
+            if j != 3:
+                Jm[3, j] = df[3]
 
     def creep_damping(self, omega_wheel, side="l"):
         """d(r·N·μ)/dω_wheel = r²·N·(∂μ/∂s / V̄ + ∂μ/∂w) [Nms/rad]; negative on the falling branch."""
