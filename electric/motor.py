@@ -129,13 +129,13 @@ class InductionMotor:
                                  "vector); 0 = not given", ge=0)
     # main-flux saturation (electric.saturation, docs/saturation.md); the default is the paper's linear circuit
     saturation: str = param("linear", "–", "\"linear\": the main inductance is 3/2·Lm at every current (the paper); "
-                            "\"curve\": the main flux follows the magnetising curve magnetising_current, "
-                            "magnetising_flux (Levi's main-flux saturation, leakages constant)",
+                            "\"curve\": the main flux follows the magnetising curve i_m_curve, "
+                            "psi_m_curve (Levi's main-flux saturation, leakages constant)",
                             choices=("linear", "curve"))
-    magnetising_current: tuple = param((), "A", "the curve's |i_m| = |i_s + i_r| (power-invariant αβ, as the "
+    i_m_curve: tuple = param((), "A", "the curve's |i_m| = |i_s + i_r| (power-invariant αβ, as the "
                                        "currents) after the origin, rising; with saturation = \"curve\"",
                                        allowed=f"1 to {_sat.N_CURVE} rising numbers > 0")
-    magnetising_flux: tuple = param((), "Vs", "the curve's main flux |ψ_m| at those currents, rising; the first "
+    psi_m_curve: tuple = param((), "Vs", "the curve's main flux |ψ_m| at those currents, rising; the first "
                                     "point on ψ = 3/2·Lm·i (within 0.1 %)", allowed="rising numbers > 0")
     k: MotorConstants = field(init=False, repr=False, compare=False)
 
@@ -160,7 +160,7 @@ class InductionMotor:
         """The curve's fields of :class:`MotorConstants` (none with ``saturation = "linear"``); refuses a curve
         with the wrong saturation, one that is not monotonic or misses the linear inductance at low current."""
         points = {}
-        for name in ("magnetising_current", "magnetising_flux"):
+        for name in ("i_m_curve", "psi_m_curve"):
             value = getattr(self, name)
             if not isinstance(value, (list, tuple)) or not all(
                     isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
@@ -168,14 +168,14 @@ class InductionMotor:
             points[name] = tuple(float(v) for v in value)
             object.__setattr__(self, name, points[name])
         if self.saturation == "linear":
-            if points["magnetising_current"] or points["magnetising_flux"]:
-                raise ValueError(f"motor.magnetising_current / magnetising_flux given with motor.saturation = "
+            if points["i_m_curve"] or points["psi_m_curve"]:
+                raise ValueError(f"motor.i_m_curve / psi_m_curve given with motor.saturation = "
                                  f"\"linear\": set motor.saturation = \"curve\" to use the curve, or leave them out")
             return {}
         if not (self.Ls > self.Lm and self.Lr > self.Lm):
             raise ValueError(f"motor.saturation = \"curve\" with Ls={self.Ls!r}, Lr={self.Lr!r}, Lm={self.Lm!r}: "
                              f"the saturated model needs positive leakages Ls > Lm and Lr > Lm")
-        n, x, y, d = _sat.curve_nodes(M, points["magnetising_current"], points["magnetising_flux"])
+        n, x, y, d = _sat.curve_nodes(M, points["i_m_curve"], points["psi_m_curve"])
         L_s, L_r = self.Ls - self.Lm, self.Lr - self.Lm
         return dict(sat_n=n, sat_i=x, sat_psi=y, sat_d=d, L_sigma_s=L_s, L_sigma_r=L_r,
                     g_sigma=1.0 / L_s + 1.0 / L_r)

@@ -48,7 +48,7 @@ def curve_nodes(M, currents, fluxes):
     through the linear inductance ``M`` [H]: the node count n (the origin included), the nodes' currents,
     fluxes and slopes as tuples of N_CURVE + 1 floats (zero-padded). Raises ValueError naming the bad
     value and what is allowed."""
-    where = "motor.magnetising_current / motor.magnetising_flux"
+    where = "motor.i_m_curve / motor.psi_m_curve"
     if len(currents) != len(fluxes):
         raise ValueError(f"{where}: {len(currents)} currents but {len(fluxes)} fluxes: give one flux per current")
     if not 1 <= len(currents) <= N_CURVE:
@@ -60,14 +60,14 @@ def curve_nodes(M, currents, fluxes):
         if not (math.isfinite(x[k]) and math.isfinite(y[k])):
             raise ValueError(f"{where}: point {k} ({x[k]!r} A, {y[k]!r} Vs) is not finite")
         if not x[k] > x[k - 1]:
-            raise ValueError(f"motor.magnetising_current[{k - 1}] = {x[k]!r} A after {x[k - 1]!r} A: the currents "
+            raise ValueError(f"motor.i_m_curve[{k - 1}] = {x[k]!r} A after {x[k - 1]!r} A: the currents "
                              f"must rise strictly from 0 (a magnetising curve is monotonic)")
         if not y[k] > y[k - 1]:
-            raise ValueError(f"motor.magnetising_flux[{k - 1}] = {y[k]!r} Vs after {y[k - 1]!r} Vs: the flux must "
+            raise ValueError(f"motor.psi_m_curve[{k - 1}] = {y[k]!r} Vs after {y[k - 1]!r} Vs: the flux must "
                              f"rise strictly with the current from 0 (a magnetising curve is monotonic)")
     L_first = y[1] / x[1]
     if abs(L_first / M - 1.0) > LINEAR_TOLERANCE:
-        raise ValueError(f"motor.magnetising_flux[0]/magnetising_current[0] = {y[1]!r}/{x[1]!r} = {L_first:.6g} H: "
+        raise ValueError(f"motor.psi_m_curve[0]/i_m_curve[0] = {y[1]!r}/{x[1]!r} = {L_first:.6g} H: "
                          f"the curve must pass through the linear main inductance 3/2·Lm = {M:.6g} H at low current "
                          f"(its first point on ψ = 3/2·Lm·i within {LINEAR_TOLERANCE:.0e}); move the first point "
                          f"into the linear part or set motor.Lm to the curve's initial slope")

@@ -112,7 +112,7 @@ def main(argv=None):
     base = loads_config("", [f"simulation.t_end={args.t_end!r}"])
     if args.knee is not None:
         cur, flux = frohlich_curve(base.motor, args.knee)
-        curved = base.replace(motor=dict(saturation="curve", magnetising_current=cur, magnetising_flux=flux))
+        curved = base.replace(motor=dict(saturation="curve", i_m_curve=cur, psi_m_curve=flux))
     else:
         curved = base.replace(motor=load_config(args.config).motor)  # the curve checked here, before any run
     out = Path(args.out)

@@ -29,10 +29,10 @@ def _frohlich(x, knee=1.0, i_c=0.3, l_inf=0.1):
     return M * I0 * (knee + l_inf * e + (1 - l_inf) * e / (1 + e / i_c))
 
 
-SAT_CURVE = dict(saturation="curve", magnetising_current=[I0 * f for f in FRACTIONS],
-                 magnetising_flux=[_frohlich(f) for f in FRACTIONS])
-LINEAR_CURVE = dict(saturation="curve", magnetising_current=[I0 * f for f in FRACTIONS],
-                    magnetising_flux=[M * I0 * f for f in FRACTIONS])
+SAT_CURVE = dict(saturation="curve", i_m_curve=[I0 * f for f in FRACTIONS],
+                 psi_m_curve=[_frohlich(f) for f in FRACTIONS])
+LINEAR_CURVE = dict(saturation="curve", i_m_curve=[I0 * f for f in FRACTIONS],
+                    psi_m_curve=[M * I0 * f for f in FRACTIONS])
 SHORT = dict(simulation=dict(t_end=0.25, output_dt=5e-4))
 
 
@@ -74,10 +74,10 @@ def test_curve_is_monotone_c1_and_its_inductances_are_its_slope_and_secant():
     fd = np.array([(main_flux(x + delta, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[0]
                     - main_flux(x - delta, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[0]) / (2 * delta) for x in i])
     assert np.max(np.abs(fd - L_d)) < 1e-6 * M
-    for x_node in SAT_CURVE["magnetising_current"][:-1]:             # continuous at the nodes (a C¹ curve)
+    for x_node in SAT_CURVE["i_m_curve"][:-1]:             # continuous at the nodes (a C¹ curve)
         below, above = (main_flux(x_node + e, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[2] for e in (-1e-9, 1e-9))
         assert abs(above - below) < 1e-6 * M
-    for x_node, y_node in zip(SAT_CURVE["magnetising_current"], SAT_CURVE["magnetising_flux"]):
+    for x_node, y_node in zip(SAT_CURVE["i_m_curve"], SAT_CURVE["psi_m_curve"]):
         assert main_flux(x_node, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[0] == pytest.approx(y_node, rel=1e-12)
     assert main_flux(0.0, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[1] == M  # through the linear inductance
 
@@ -89,7 +89,7 @@ def test_no_load_steady_state_by_hand():
     x1, x2 = 0.6 * I0, 0.8 * I0
     y1, y2 = M * x1, M * x1 + 0.4 * M * (x2 - x1)
     s = (y2 - y1) / (x2 - x1)            # the last segment's slope, the continuation's
-    motor = InductionMotor(saturation="curve", magnetising_current=[x1, x2], magnetising_flux=[y1, y2])
+    motor = InductionMotor(saturation="curve", i_m_curve=[x1, x2], psi_m_curve=[y1, y2])
     # ω²·((L_σs + s)·i + (y2 − s·x2))² + Rs²·i² = |u|²
     a_, b_ = L_SIGMA_S + s, y2 - s * x2
     qa = W_E ** 2 * a_ ** 2 + BASE.Rs ** 2
@@ -140,8 +140,8 @@ def test_exudyn_saturated_motor_equals_reference(saturated_runs, form):
         assert _max_rel(got[col], ref[col]) < 1e-6, col
 
 
-STRONG_CURVE = dict(saturation="curve", magnetising_current=[0.3 * I0, 0.6 * I0, 1.5 * I0],
-                    magnetising_flux=[0.3 * M * I0, 0.55 * M * I0, 0.9 * M * I0])
+STRONG_CURVE = dict(saturation="curve", i_m_curve=[0.3 * I0, 0.6 * I0, 1.5 * I0],
+                    psi_m_curve=[0.3 * M * I0, 0.55 * M * I0, 0.9 * M * I0])
 
 
 def test_saturated_energy_balance():
@@ -170,8 +170,8 @@ def test_linear_curve_jacobian_equals_analytic():
 
 def test_saturated_operating_point_is_an_equilibrium():
     from models.steady_state import SyncFrameModel, operating_point
-    p = DriveParameters().replace(motor=dict(SAT_CURVE, magnetising_current=[0.5 * I0, 0.7 * I0, 1.5 * I0],
-                                             magnetising_flux=[0.5 * M * I0, 0.65 * M * I0, 0.9 * M * I0]))
+    p = DriveParameters().replace(motor=dict(SAT_CURVE, i_m_curve=[0.5 * I0, 0.7 * I0, 1.5 * I0],
+                                             psi_m_curve=[0.5 * M * I0, 0.65 * M * I0, 0.9 * M * I0]))
     op = operating_point(p, scan=False)
     f = SyncFrameModel(p).rhs(op.x)
     I = op.x[7:11]
@@ -181,16 +181,16 @@ def test_saturated_operating_point_is_an_equilibrium():
 
 # -- bad input, refused before the run with the value and what is allowed --------------------------------
 @pytest.mark.parametrize("motor, words", [
-    (dict(saturation="curve", magnetising_current=[50.0, 40.0], magnetising_flux=[50 * M, 60 * M]),
-     ("magnetising_current[1] = 40.0", "rise strictly", "monotonic")),
-    (dict(saturation="curve", magnetising_current=[50.0, 100.0], magnetising_flux=[50 * M, 40 * M]),
-     ("magnetising_flux[1]", "monotonic")),
-    (dict(saturation="curve", magnetising_current=[50.0, 100.0], magnetising_flux=[50 * 0.9 * M, 95 * M]),
+    (dict(saturation="curve", i_m_curve=[50.0, 40.0], psi_m_curve=[50 * M, 60 * M]),
+     ("i_m_curve[1] = 40.0", "rise strictly", "monotonic")),
+    (dict(saturation="curve", i_m_curve=[50.0, 100.0], psi_m_curve=[50 * M, 40 * M]),
+     ("psi_m_curve[1]", "monotonic")),
+    (dict(saturation="curve", i_m_curve=[50.0, 100.0], psi_m_curve=[50 * 0.9 * M, 95 * M]),
      ("linear main inductance", "0.0618", "low current")),
-    (dict(saturation="curve", magnetising_current=[50.0], magnetising_flux=[]), ("1 currents but 0 fluxes",)),
+    (dict(saturation="curve", i_m_curve=[50.0], psi_m_curve=[]), ("1 currents but 0 fluxes",)),
     (dict(saturation="curve"), ("0 points", "1 to 11")),
-    (dict(magnetising_current=[50.0], magnetising_flux=[50 * M]), ("saturation = \"linear\"",)),
-    (dict(saturation="curve", magnetising_current=["a"], magnetising_flux=[1.0]), ("list of numbers",)),
+    (dict(i_m_curve=[50.0], psi_m_curve=[50 * M]), ("saturation = \"linear\"",)),
+    (dict(saturation="curve", i_m_curve=["a"], psi_m_curve=[1.0]), ("list of numbers",)),
 ])
 def test_bad_curve_refused_with_value_and_what_is_allowed(motor, words):
     lines = ["[motor]"] + [f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in motor.items()]
