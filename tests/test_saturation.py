@@ -203,3 +203,18 @@ def test_bad_curve_refused_with_value_and_what_is_allowed(motor, words):
 def test_saturation_choice_refused_by_name():
     with pytest.raises(ConfigError, match="linear"):
         loads_config('[motor]\nsaturation = "curved"')
+
+
+def test_foc_plant_saturates_in_reference_and_exudyn_alike():
+    """Under FOC the plant saturates (the controller's model stays linear): the reference FOC kernel and Exudyn's
+    charges form with the controller's held voltage agree to 1e-6."""
+    from pathlib import Path
+    from models import load_config
+    root = Path(__file__).resolve().parents[1]
+    p = load_config(root / "runs" / "foc.toml", ["simulation.t_end=0.05"]).replace(motor=STRONG_CURVE)
+    ref = simulate(p, "reference", progress=False).timeseries
+    got = simulate(p, "exudyn-rk4", progress=False).timeseries
+    i_m = np.hypot(ref["i_s_alpha"] + ref["i_r_d"], ref["i_s_beta"] + ref["i_r_q"])
+    assert i_m.max() > 0.6 * I0  # on the bent part of the strong curve
+    for col in ("omega_motor", "T_motor", "i_s_alpha", "i_r_q"):
+        assert _max_rel(got[col], ref[col]) < 1e-6, col
