@@ -19,12 +19,11 @@ from numba import njit
 
 from .current_control import (FO_TREF, FO_UA, FO_UB, N_FOC_OUT, N_FOC_STATE, check_foc, foc_constants, foc_magnetized_state,
                               foc_steady_currents)
-from .jitable import foc_step, pwm_voltage
-from .motor import park_didt, park_torque
+from .jitable import foc_step, motor_didt, motor_torque, pwm_voltage
 from .supply import SupplyFOC
 
-_didt = njit(cache=False)(park_didt)
-_torque = njit(cache=False)(park_torque)
+_didt = motor_didt  # the linear or the saturated motor, by the type of its constants (electric.jitable)
+_torque = motor_torque
 _foc_step = njit(cache=False)(foc_step)
 _pwm = njit(cache=False)(pwm_voltage)
 

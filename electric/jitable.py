@@ -15,9 +15,11 @@ Import the three top-level functions from here to compile them (``models.compile
 """
 from __future__ import annotations
 
-from numba.extending import register_jitable
+from numba.extending import overload, register_jitable
 
 from . import active_damping, antislip, current_control, inverter, readhesion, saturation, traction_control
+from .motor import (SaturatedMotorConstants, linear_didt, linear_torque, park_didt, park_torque,
+                    saturated_torque)
 from .current_control import foc_step, torque_capability
 from .inverter import pwm_voltage
 from .traction_control import traction_step
@@ -25,7 +27,42 @@ from .traction_control import traction_step
 #: every step the three functions call, registered once (on this module's first import)
 STEPS = (current_control.HOT_PATH + traction_control.HOT_PATH + antislip.HOT_PATH + active_damping.HOT_PATH
          + inverter.HOT_PATH + readhesion.HOT_PATH + saturation.HOT_PATH)
-for _step in STEPS:
+for _step in STEPS + (linear_didt, linear_torque, saturated_torque):
     register_jitable(_step)
 
-__all__ = ["foc_step", "traction_step", "pwm_voltage", "torque_capability", "STEPS"]
+
+def _saturated(k):
+    """Whether the numba type ``k`` is that of :class:`~electric.motor.SaturatedMotorConstants`."""
+    return getattr(k, "instance_class", None) is SaturatedMotorConstants
+
+
+def motor_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
+    """``electric.motor.park_didt``; compiled, the linear or the saturated equations chosen by the type of ``k``
+    when the caller compiles (a linear kernel holds no saturated code: the run-time branch cost the linear
+    reference run 10-20 %, measured)."""
+    return park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k)
+
+
+def motor_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+    """``electric.motor.park_torque``; compiled, chosen by the type of ``k`` as :func:`motor_didt`."""
+    return park_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k)
+
+
+@overload(motor_didt, inline="always")
+def _motor_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
+    f = saturation.saturated_didt if _saturated(k) else linear_didt
+
+    def impl(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
+        return f(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k)
+    return impl
+
+
+@overload(motor_torque, inline="always")
+def _motor_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+    f = saturated_torque if _saturated(k) else linear_torque
+
+    def impl(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+        return f(i_s_alpha, i_s_beta, i_r_d, i_r_q, k)
+    return impl
+
+__all__ = ["foc_step", "traction_step", "pwm_voltage", "torque_capability", "motor_didt", "motor_torque", "STEPS"]

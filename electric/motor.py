@@ -42,14 +42,32 @@ class MotorConstants(NamedTuple):
     g_s: float      # entries of L⁻¹: Lrr/det, M/det, Lss/det [1/H]
     g_m: float
     g_r: float
-    # main-flux saturation (electric.saturation); sat_n = 0: linear, the fields below unused
-    sat_n: int = 0                      # nodes of the magnetising curve, the origin included
-    sat_i: tuple = (0.0,) * (_sat.N_CURVE + 1)    # the nodes' |i_m| [A]
-    sat_psi: tuple = (0.0,) * (_sat.N_CURVE + 1)  # the nodes' |ψ_m| [Vs]
-    sat_d: tuple = (0.0,) * (_sat.N_CURVE + 1)    # the nodes' slopes dψ_m/di_m [H]
-    L_sigma_s: float = 0.0              # αβ stator leakage Lss − M = Ls − Lm [H]
-    L_sigma_r: float = 0.0              # αβ rotor leakage Lrr − M = Lr − Lm [H]
-    g_sigma: float = 0.0                # 1/L_sigma_s + 1/L_sigma_r [1/H]
+    sat_n: int = 0  # nodes of the magnetising curve: 0, linear (SaturatedMotorConstants has a curve)
+
+
+class SaturatedMotorConstants(NamedTuple):
+    """:class:`MotorConstants` with a magnetising curve (``saturation = "curve"``, ``electric.saturation``): a
+    type of its own, so that compiled code chooses the linear or the saturated equations by the constants'
+    type (``electric.jitable.motor_didt``) and a linear kernel holds no saturated code."""
+
+    Rs: float
+    Rr: float
+    p: float
+    M: float
+    Lss: float
+    Lrr: float
+    u_amp: float
+    omega_e: float
+    g_s: float
+    g_m: float
+    g_r: float
+    sat_n: int          # nodes of the magnetising curve, the origin included
+    sat_i: tuple        # the nodes' |i_m| [A], padded to N_CURVE + 1
+    sat_psi: tuple      # the nodes' |ψ_m| [Vs]
+    sat_d: tuple        # the nodes' slopes dψ_m/di_m [H]
+    L_sigma_s: float    # αβ stator leakage Lss − M = Ls − Lm [H]
+    L_sigma_r: float    # αβ rotor leakage Lrr − M = Lr − Lm [H]
+    g_sigma: float      # 1/L_sigma_s + 1/L_sigma_r [1/H]
 
 
 def supply_voltage(t, k):
@@ -64,10 +82,16 @@ def park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
     ``(u_alpha, u_beta)`` is the stator voltage [V] (:func:`supply_voltage` for the direct-on-line
     supply), ``omega`` the rotor's mechanical speed φ̇₁ [rad/s]. Returns a 4-tuple [A/s]. ``L⁻¹``
     enters through its three distinct entries ``g_s, g_m, g_r``; nothing else is allocated. With main-flux
-    saturation (``k.sat_n > 0``) it is :func:`electric.saturation.saturated_didt`.
+    saturation (``k.sat_n > 0``) it is :func:`electric.saturation.saturated_didt`. Compiled code calls
+    ``electric.jitable.motor_didt``, which picks one of the two by the type of ``k``.
     """
     if k.sat_n > 0:
         return _sat.saturated_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k)
+    return linear_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k)
+
+
+def linear_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
+    """:func:`park_didt` of the linear motor (Eq. 5 as printed)."""
     p_omega = k.p * omega
     M = k.M
     Lrr = k.Lrr
@@ -87,11 +111,22 @@ def park_didt(u_alpha, u_beta, i_s_alpha, i_s_beta, i_r_d, i_r_q, omega, k):
 
 def park_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
     """Electromagnetic torque M_s of Eq. (6) [Nm]: 3/2·p·Lm·(i_β^s·i_d^r − i_α^s·i_q^r); with saturation the
-    secant main inductance L_m(|i_s + i_r|) in place of 3/2·Lm (``electric.saturation``)."""
+    secant main inductance L_m(|i_s + i_r|) in place of 3/2·Lm (``electric.saturation``; compiled code:
+    ``electric.jitable.motor_torque``)."""
     if k.sat_n > 0:
-        return k.p * _sat.secant_inductance(i_s_alpha + i_r_d, i_s_beta + i_r_q, k) * (i_s_beta * i_r_d
-                                                                                       - i_s_alpha * i_r_q)
+        return saturated_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k)
+    return linear_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k)
+
+
+def linear_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+    """:func:`park_torque` of the linear motor."""
     return k.p * k.M * (i_s_beta * i_r_d - i_s_alpha * i_r_q)
+
+
+def saturated_torque(i_s_alpha, i_s_beta, i_r_d, i_r_q, k):
+    """:func:`park_torque` with the secant main inductance."""
+    return k.p * _sat.secant_inductance(i_s_alpha + i_r_d, i_s_beta + i_r_q, k) * (i_s_beta * i_r_d
+                                                                                   - i_s_alpha * i_r_q)
 
 
 def park_power(u_alpha, u_beta, i_s_alpha, i_s_beta):
@@ -137,7 +172,7 @@ class InductionMotor:
                                        allowed=f"1 to {_sat.N_CURVE} rising numbers > 0")
     psi_m_curve: tuple = param((), "Vs", "the curve's main flux |ψ_m| at those currents, rising; the first "
                                     "point on ψ = 3/2·Lm·i (within 0.1 %)", allowed="rising numbers > 0")
-    k: MotorConstants = field(init=False, repr=False, compare=False)
+    k: MotorConstants | SaturatedMotorConstants = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         check_fields("motor", self)
@@ -151,9 +186,11 @@ class InductionMotor:
                 f"motor inductances Ls={self.Ls!r}, Lr={self.Lr!r}, Lm={self.Lm!r}: the inductance matrix of "
                 f"Eq. (5) is not positive definite ((Ls+Lm/2)(Lr+Lm/2) - (3/2 Lm)^2 = {det:.4g} <= 0); "
                 f"physical machines have Ls > Lm and Lr > Lm (positive leakage)")
-        k = MotorConstants(Rs=float(self.Rs), Rr=float(self.Rr), p=float(self.pole_pairs), M=M, Lss=Lss, Lrr=Lrr,
-                           u_amp=math.sqrt(1.5) * self.U, omega_e=2.0 * math.pi * self.f_supply,
-                           g_s=Lrr / det, g_m=M / det, g_r=Lss / det, **self._saturation_constants(M))
+        curve = self._saturation_constants(M)
+        k = (SaturatedMotorConstants if curve else MotorConstants)(
+            Rs=float(self.Rs), Rr=float(self.Rr), p=float(self.pole_pairs), M=M, Lss=Lss, Lrr=Lrr,
+            u_amp=math.sqrt(1.5) * self.U, omega_e=2.0 * math.pi * self.f_supply, g_s=Lrr / det, g_m=M / det,
+            g_r=Lss / det, **curve)
         object.__setattr__(self, "k", k)
 
     def _saturation_constants(self, M):

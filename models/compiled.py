@@ -18,15 +18,15 @@ import math
 import numpy as np
 from numba import njit
 
-from electric.jitable import foc_step, pwm_voltage, traction_step
-from electric.motor import park_didt, park_power, park_torque, supply_voltage
+from electric.jitable import foc_step, motor_didt, motor_torque, pwm_voltage, traction_step
+from electric.motor import park_power, supply_voltage
 
 from . import adhesion, numba_cache
 from .adhesion import N_COEFFS
 from .contact import creep_speed, running_resistance, slope_relaxation_length, wheel_law
 
-didt = njit(park_didt)
-torque = njit(park_torque)
+didt = motor_didt  # the linear or the saturated motor, by the type of its constants (electric.jitable)
+torque = motor_torque
 power = njit(park_power)
 supply = njit(supply_voltage)
 law_at = njit(wheel_law)
