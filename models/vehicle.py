@@ -94,6 +94,11 @@ class VehicleParameters:
         if self.wheel_loads not in WHEEL_LOADS:
             raise ConfigError(f"locomotive.wheel_loads = {self.wheel_loads!r}: unknown; allowed: "
                               f"{', '.join(repr(w) for w in WHEEL_LOADS)} (docs/vehicle.md)")
+        saturation = {getattr(p.motor, "saturation", "linear") for p in self.axles}
+        if len(saturation) > 1:  # the vehicle's kernel is compiled for one motor model (electric/jitable.py)
+            raise ConfigError(f"the axles' motor.saturation differ ({', '.join(sorted(saturation))}): a vehicle's motors "
+                              f"must all be linear or all saturate (each may have its own curve); give "
+                              f"motor.saturation in the base config, not per axle")
         V = {round(p.V, 12) for p in self.axles}
         if len(V) != 1:
             raise ConfigError(f"the axles start at different vehicle speeds {sorted(V)} m/s: give track.V (or s0) in "

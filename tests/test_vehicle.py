@@ -12,7 +12,7 @@ import exudyn as exu
 from exudyn.itemInterface import (MarkerNodeCoordinate, MarkerNodePosition, Node1D, NodePoint, NodePointGround,
                                   NodeRigidBodyEP, NodeRigidBodyRxyz, ObjectMass1D)
 
-from models import loads_config
+from models import load_config, loads_config
 from models.exudyn_drive import add_drive, add_vehicle_mass, settings_for, timeseries_from_sensors
 from models.initial import initial_state
 from models.parameters import ConfigError
@@ -331,6 +331,16 @@ def test_whole_vehicle_linearization_refuses_a_system_with_bodies_it_would_clamp
 
 
 # -- bad input ---------------------------------------------------------------------------------------
+def test_a_vehicle_mixing_saturated_and_linear_motors_is_refused():
+    sat = load_config("runs/saturation.toml")
+    curve = {"saturation": "curve", "i_m_curve": list(sat.motor.i_m_curve), "psi_m_curve": list(sat.motor.psi_m_curve)}
+    table = {"locomotive": {"arrangement": "Bo'Bo'"}, "axle": [{"index": 2, "motor": curve}]}
+    with pytest.raises(ConfigError, match="motor.saturation differ"):
+        vehicle_from_dict(table)
+    table = {"locomotive": {"arrangement": "Bo'Bo'"}, "motor": curve}  # the same curve on every axle is allowed
+    assert {p.motor.saturation for p in vehicle_from_dict(table).axles} == {"curve"}
+
+
 @pytest.mark.parametrize("arrangement, match", [("Ao'Ao'", "unknown"), ([], "zero axles"), ([2, 0], "zero axles"),
                                                 ("", "unknown"), (3, "allowed")])
 def test_a_bad_arrangement_is_refused(arrangement, match):
