@@ -112,6 +112,24 @@ def test_dask_local_cluster_gives_the_process_pool_results(tmp_path):
             assert ra[col] == rb[col]
 
 
+def test_a_dask_cluster_of_4_workers_runs_tasks_on_all_4_with_the_pool_results(tmp_path):
+    """Issue 24: 36 variants were cut into 2 tasks whatever the cluster; now every worker gets work, and the
+    numbers are those of the process pool (--jobs 2), bit for bit."""
+    pytest.importorskip("dask.distributed")
+    from models.analysis.sweep_dask import TASKS_PER_THREAD, chunk_size
+    assert chunk_size(36, 4, sw.BATCH_SIZE) == 1  # 36 variants: 36 tasks, not 2
+    assert -(-1000 // chunk_size(1000, 4, sw.BATCH_SIZE)) >= TASKS_PER_THREAD * 4
+    specs = ["k2+k3=1e7,2e7,4e7,6.9e7", "c2+c3=50,100,200,400"]
+    sw.run_sweep(SHORT, specs, tmp_path / "pool", "reference", jobs=2, progress=False)
+    _, counts = sw.run_sweep(SHORT, specs, tmp_path / "dask", "reference", dask_local=4, progress=False)
+    assert counts["run"] == 16 and counts["failed"] == 0
+    assert counts["dask_workers"] == 4
+    a, b = rows(tmp_path / "pool"), rows(tmp_path / "dask")
+    for r in a + b:
+        r.pop("wall_time_s")
+    assert a == b
+
+
 def test_dask_options_are_checked(tmp_path, capsys):
     assert main(["sweep", str(BASE), "--param", "c2=50", "--scheduler", "tcp://127.0.0.1:1",
                  "--dask-local", "2", "--out", str(tmp_path / "x")]) == 2

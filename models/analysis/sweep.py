@@ -339,20 +339,25 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
             finish(outcome)
         sweep.write_table()  # current after every finished batch
 
-    # the batches: variants of one batch key in chunks; the others one at a time
-    chunks, alone = [], []
+    # the batches: variants of one batch key in chunks (on Dask cut by the cluster's threads, sweep_dask); the
+    # others one at a time
+    groups = [items for items in ([(key, by_key[key]) for key in keys if key in by_key] for keys in batches.values())
+              if items]
+    chunks = []
     n_workers = 1 if pool is None else pool._max_workers
-    for bkey, keys in batches.items():
-        items = [(key, by_key[key]) for key in keys if key in by_key]
+    for items in groups:
         size = max(1, min(BATCH_SIZE, -(-len(items) // (2 * n_workers))))
         chunks += [items[i:i + size] for i in range(0, len(items), size)]
     batched_keys = {key for chunk in chunks for key, _ in chunk}
     alone = [(key, p) for key, p in todo if key not in batched_keys]
+    used = set()
     try:
         if not todo:
             pass
         elif scheduler or dask_local:
-            _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_table, finish_chunk, chunks, checks)
+            from .sweep_dask import run_dask
+            used = run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks,
+                            BATCH_SIZE, _connect)
         else:
             if chunks:
                 _run_batches(chunks, solver, keep_timeseries, checks, pool, finish_chunk, finish_table, died)
@@ -361,7 +366,10 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
                              finish_table, died)
     finally:
         sweep.write_table()  # also on Ctrl-C: the finished variants are listed as finished
-    return table, {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
+    counts = {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
+    if scheduler or dask_local:
+        counts["dask_workers"] = len(used)  # the workers that ran a task
+    return table, counts
 
 
 #: Variants per batch at most (each holds its time series in memory until the batch is done).
@@ -504,37 +512,6 @@ def _batch_worker(items, solver, keep_timeseries, checks):
 def _worker(key, params, solver, keep_timeseries):
     """Runs in the worker process: looks ``run_variant`` up there (picklable by name)."""
     return run_variant(key, params, solver, keep_timeseries)
-
-
-def _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish, finish_chunk=None, chunks=(), checks=None):
-    """The variants on Dask: each chunk (one batch key) as one task (:func:`run_batch`), the rest one task each."""
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed as dask_completed
-    except ImportError:
-        raise ConfigError("Dask is not installed: pip install 'wheelset-drive[dask]'") from None
-    cluster = None
-    try:
-        if scheduler:
-            client = _connect(Client, scheduler)
-        else:
-            cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
-            client = Client(cluster)
-        with client:
-            in_chunks = {key for chunk in chunks for key, _ in chunk}
-            futures = [client.submit(run_variant, key, p, solver, keep_timeseries, key=f"variant-{key}", pure=False)
-                       for key, p in todo if key not in in_chunks]
-            futures += [client.submit(run_batch, chunk, solver, keep_timeseries, {k: checks[k] for k, _ in chunk},
-                                      key=f"batch-{chunk[0][0]}-{len(chunk)}", pure=False) for chunk in chunks]
-            for fut in dask_completed(futures):
-                res = fut.result()
-                if isinstance(res, list):
-                    finish_chunk(res)
-                else:
-                    finish(res)
-    finally:
-        if cluster is not None:
-            cluster.close()
 
 
 #: Seconds to wait for a Dask scheduler before giving up with a message.
