@@ -263,12 +263,13 @@ def prepare_sweep_out(out_dir, spec, force=False):
 
 
 def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=False, scheduler=None,
-              dask_local=None, progress=True, force=False, allow_large=False, batch=True):
+              dask_local=None, progress=True, force=False, allow_large=False, batch=True, plot=True):
     """Run (or resume) a sweep. Returns (rows, counts) with counts of run, skipped and failed variants.
     Refuses (before any run) a sweep beyond the size limits, and a folder holding a different sweep
     unless ``force``. ``batch``: with the reference solver, the variants that share a kernel combination
     (``models.reference.batch_key``) run together in the batched kernel, in chunks of up to ``BATCH_SIZE``
-    (the same results as one at a time); ``False``: every variant alone (``run_variant``)."""
+    (the same results as one at a time); ``False``: every variant alone (``run_variant``). ``plot``: draw
+    ``sweep.png``, the figures of merit against the varied parameters (``sweep_figures``), when the sweep ends."""
     from .study import effective_jobs
     check_sweep_size(base, param_specs, jobs or 1, allow_large, solver)
     table = [(variant_key(p), cols, p) for cols, p in variants(base, param_specs, allow_large, jobs or 1)]
@@ -289,11 +290,17 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
                 raise ConfigError(f"variant {columns[key]}: {checks[key][0]}")
         if scheduler:
             probe_scheduler(scheduler)  # before the folder is touched
-        return _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local,
-                            progress, force, table, unique, batches, checks, pool)
+        out = _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local,
+                           progress, force, table, unique, batches, checks, pool)
     finally:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
+    if plot:
+        from .sweep_figures import draw_sweep
+        drawn = draw_sweep(out_dir, param_specs, solver)
+        if progress and drawn:
+            print(f"sweep: figures of merit against the varied parameters in {drawn}", file=sys.stderr)
+    return out
 
 
 def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local, progress, force,
