@@ -28,6 +28,7 @@ import numpy as np
 from electric.motor import supply_voltage
 
 from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, models.checks, the tests)
+from .compiling import compile_notice
 from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_state as _initial_state
@@ -85,8 +86,9 @@ def simulate(params, progress=True, stream_to=None):
     y[:N_STATES] = first[:N_STATES]
     out[0] = first
     chunk = max(stride, (int(0.25 / sim.h) // stride) * stride)  # progress every 0.25 s simulated
-    bar = Progress("reference", n_steps, enabled=progress)
-    kernel(y.copy(), 0.0, sim.h, 0, 0, stride, out, 0, *args)  # load the compiled kernel first
+    with compile_notice(kernel, lambda: repr(combination(params)), "reference", enabled=progress):
+        kernel(y.copy(), 0.0, sim.h, 0, 0, stride, out, 0, *args)  # load the compiled kernel first
+    bar = Progress("reference", n_steps, enabled=progress)  # after the load: its time is not the run's
     t0 = time.perf_counter()
     done, rows, status = 0, 1, 0
     while done < n_steps:
@@ -130,11 +132,13 @@ def batch_key(params):
     return combo, float(params.simulation.h), n_steps, stride
 
 
-def load_batched(key):
-    """Compile or load the kernel of ``key`` (:func:`batch_key`) now (before worker processes fork)."""
+def load_batched(key, progress=False):
+    """Compile or load the kernel of ``key`` (:func:`batch_key`) now (before worker processes fork); with
+    ``progress`` a line on stderr says so when it compiles (``models.compiling``)."""
     run = kernel(key[0])
-    run(np.zeros(N_STATES + 1), 0.0, key[1], 0, 0, key[3], np.empty((1, N_STATES)), 0, drive_plant(DriveParameters()),
-        None)  # no steps: the types are those of every line-fed run
+    with compile_notice(run, lambda: repr(key[0]), "reference", enabled=progress):
+        run(np.zeros(N_STATES + 1), 0.0, key[1], 0, 0, key[3], np.empty((1, N_STATES)), 0,
+            drive_plant(DriveParameters()), None)  # no steps: the types are those of every line-fed run
     return run
 
 
@@ -214,8 +218,9 @@ def _simulate_streamed(params, progress, path):
     y = np.zeros(N_STATES + 1)
     y[:N_STATES] = first[:N_STATES]
     buf[0] = first
+    with compile_notice(kernel, lambda: repr(combination(params)), "reference", enabled=progress):
+        kernel(y.copy(), 0.0, sim.h, 0, 0, stride, buf, 0, *args)
     bar = Progress("reference", n_steps, enabled=progress)
-    kernel(y.copy(), 0.0, sim.h, 0, 0, stride, buf, 0, *args)
     t0 = time.perf_counter()
     done, rows, status = 0, 0, 0
     tail = []

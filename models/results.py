@@ -2,6 +2,7 @@
 Below both solvers, so that neither reaches up for them."""
 from __future__ import annotations
 
+import bisect
 import math
 import sys
 import time
@@ -150,20 +151,58 @@ def rating_figures(ts: TimeSeries, motor) -> dict:
     return {"rating": check.to_dict()}
 
 
-class Progress:
-    """A progress line on stderr, shown only once a run has taken longer than ``delay`` seconds."""
+class TimeLeft:
+    """The time left of a piece of work from how fast it went lately: the rate over the more recent half of
+    the work done so far (from the first record of at least half of it to now), so that a slow start, a
+    compilation before the first step or the workers' start-up, drops out of the estimate once the work done
+    since is as large as the work done during it. ``clock``: the time in seconds (``time.perf_counter``)."""
 
-    def __init__(self, label, total, stream=None, delay=2.0, enabled=True):
+    def __init__(self, total, clock=time.perf_counter):
+        self.total, self.clock = total, clock
+        self.done = [0.0]  # the work done at each record, non-decreasing
+        self.times = [clock()]
+
+    def record(self, done, now=None):
+        """Note ``done`` units of work done at ``now`` (the clock's time if None)."""
+        self.done.append(float(done))
+        self.times.append(self.clock() if now is None else now)
+
+    def seconds_left(self):
+        """The estimate after the last record (NaN before any work is done, 0 when all is done)."""
+        done, now = self.done[-1], self.times[-1]
+        if done <= 0:
+            return math.nan
+        if done >= self.total:
+            return 0.0
+        i = min(bisect.bisect_left(self.done, 0.5 * done), len(self.done) - 2)
+        while i > 0 and self.times[i] >= now:  # no time since that record: take an earlier one
+            i -= 1
+        span, work = now - self.times[i], done - self.done[i]
+        if span <= 0 or work <= 0:
+            return math.nan
+        return (self.total - done) * span / work
+
+
+class Progress:
+    """A progress line on stderr, shown only once a run has taken longer than ``delay`` seconds; the time left
+    is :class:`TimeLeft`'s. ``clock``: the time in seconds (``time.perf_counter``; a test passes its own)."""
+
+    def __init__(self, label, total, stream=None, delay=2.0, enabled=True, clock=time.perf_counter):
         self.label, self.total, self.delay, self.enabled = label, total, delay, enabled
         self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
+        self.clock = clock
+        self.start = clock()
+        self.left = TimeLeft(total, clock)
+        self.left.times[0] = self.start
         self.shown = False
         self._last = -1.0
 
     def update(self, done):
         if not self.enabled:
             return
-        elapsed = time.perf_counter() - self.start
+        now = self.clock()
+        self.left.record(done, now)
+        elapsed = now - self.start
         if elapsed < self.delay:
             return
         frac = min(1.0, done / self.total) if self.total else 1.0
@@ -171,7 +210,7 @@ class Progress:
         if not tty and frac - self._last < 0.1 and frac < 1.0:
             return
         self._last = frac
-        eta = elapsed / frac - elapsed if frac > 0 else math.nan
+        eta = self.left.seconds_left()
         bar = "#" * int(30 * frac)
         msg = f"{self.label} [{bar:<30}] {100 * frac:5.1f}%  {elapsed:6.1f} s, ~{eta:5.1f} s left"
         self.stream.write(("\r" + msg) if tty else (msg + "\n"))

@@ -23,6 +23,7 @@ import time
 
 import numpy as np
 
+from .compiling import compile_notice
 from .contact import contact_tables
 from .drivetrain import matrices
 from .initial import initial_state
@@ -145,7 +146,8 @@ def simulate(vehicle, progress=False):
     out[0, m:m + 2 * n] = 1.0
     out[0, m + 2 * n:] = ctl.hold.ravel()  # the commands held before the first sample
     run = vehicle_kernel()
-    run(y.copy(), 0.0, sim.h, 0, 0, stride, out, 1, _copy(plant), _copy(ctl))  # compile or load first
+    with compile_notice(run, lambda: "vehicle", "reference vehicle", enabled=progress):
+        run(y.copy(), 0.0, sim.h, 0, 0, stride, out, 1, _copy(plant), _copy(ctl))  # compile or load first
     t0 = time.perf_counter()
     status, done, rows = run(y, 0.0, sim.h, 0, n_steps, stride, out, 1, plant, ctl)
     wall = time.perf_counter() - t0

@@ -40,12 +40,17 @@ def _run_one(args):
 
 
 class StudyProgress:
-    """One progress line for a whole study: variants done of total, elapsed and estimated time left."""
+    """One progress line for a whole study: variants done of total, elapsed and estimated time left (from the
+    recent rate, ``models.results.TimeLeft``: the workers' start and the kernels' loading drop out of it)."""
 
-    def __init__(self, label, total, stream=None, enabled=True):
+    def __init__(self, label, total, stream=None, enabled=True, clock=time.perf_counter):
+        from ..results import TimeLeft
         self.label, self.total, self.enabled = label, total, enabled
         self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
+        self.clock = clock
+        self.start = clock()
+        self.left = TimeLeft(total, clock)
+        self.left.times[0] = self.start
         self.done = 0
         self.failed = 0
 
@@ -54,8 +59,10 @@ class StudyProgress:
         self.failed += 0 if outcome.ok else 1
         if not self.enabled:
             return
-        elapsed = time.perf_counter() - self.start
-        left = elapsed / self.done * (self.total - self.done)
+        now = self.clock()
+        self.left.record(self.done, now)
+        elapsed = now - self.start
+        left = self.left.seconds_left()
         bar = "#" * int(30 * self.done / self.total)
         status = "ok" if outcome.ok else "FAILED"
         msg = (f"{self.label} [{bar:<30}] {self.done}/{self.total}  {elapsed:6.1f} s, ~{left:5.1f} s left"

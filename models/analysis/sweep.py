@@ -279,7 +279,7 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
     columns = {key: cols for key, cols, _ in table}
     # the batched path (reference solver): variants sharing a kernel combination are advanced together; the
     # worker processes are forked once, after the kernels are loaded, and do the pre-run checks too
-    batches = _batch_groups(unique, solver) if solver == "reference" and batch else {}
+    batches = _batch_groups(unique, solver, progress) if solver == "reference" and batch else {}
     pool = None
     try:
         if batches and not (scheduler or dask_local) and (jobs or 1) > 1 and _worth_a_pool(unique):
@@ -401,7 +401,7 @@ def _worth_a_pool(unique):
     return False
 
 
-def _batch_groups(unique, solver):
+def _batch_groups(unique, solver, progress=False):
     """{batch key: [variant keys]} of the variants the batched kernel can take (``reference.batch_key``),
     groups of at least two; the kernels of every group are loaded here, before any worker forks."""
     from .. import reference
@@ -415,7 +415,7 @@ def _batch_groups(unique, solver):
             groups.setdefault(bkey, []).append(key)
     groups = {k: v for k, v in groups.items() if len(v) > 1}
     for bkey in groups:
-        reference.load_batched(bkey)
+        reference.load_batched(bkey, progress)
     return groups
 
 
