@@ -37,10 +37,53 @@ def write_run(out_dir: Path, result) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     streamed = result.extra.get("timeseries_file")
     if streamed is None or Path(streamed).resolve() != (out_dir / "timeseries.csv").resolve():
-        result.timeseries.write_csv(out_dir / "timeseries.csv")  # a streamed run has written it already
+        write_series(result.timeseries, out_dir / "timeseries.csv")  # a streamed run has written it already
     (out_dir / "config.toml").write_text(result.params.to_toml(), encoding="utf-8")
     summary = json_safe(result.summary())
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+
+
+#: Values (rows × columns) of a time series above which writing its CSV gets a progress line: np.savetxt with
+#: "%.17g" wrote 0.14 M values/s (100 000 × 27 random values in 19.4 s) under a load average of 15 on 2 cores.
+LONG_WRITE_VALUES = 1_000_000
+
+
+def write_series(ts, path, stream=None, poll=0.5):
+    """``ts.write_csv(path)``; a long one (more than ``LONG_WRITE_VALUES`` values) with a progress line on
+    ``stream`` (stderr): the file's size as it grows against the size its first rows predict, read every
+    ``poll`` seconds by a thread while the writer works."""
+    import io
+    import threading
+
+    import numpy as np
+
+    from .results import Progress
+    path = Path(path)
+    if ts.data.size <= LONG_WRITE_VALUES:
+        ts.write_csv(path)
+        return
+    sample = io.StringIO()
+    np.savetxt(sample, ts.data[:: max(1, len(ts) // 200)][:200], delimiter=",", fmt="%.17g")
+    expected = max(1, int(len(sample.getvalue()) / min(200, len(ts)) * len(ts)))
+    bar = Progress(f"writing {path.name} ({len(ts)} rows, about {expected / 1e6:.0f} MB)", expected,
+                   stream=stream, delay=0.0)
+    stop = threading.Event()
+
+    def watch():
+        while not stop.wait(poll):
+            try:
+                bar.update(min(os.path.getsize(path), expected - 1))
+            except OSError:
+                pass
+    watcher = threading.Thread(target=watch, name="csv-progress", daemon=True)
+    watcher.start()
+    try:
+        ts.write_csv(path)
+    finally:
+        stop.set()
+        watcher.join()
+    bar.update(expected)
+    bar.close()
 
 
 #: Virtual file systems: a folder there is never a place for results.

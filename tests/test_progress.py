@@ -124,3 +124,18 @@ def test_a_first_compilation_is_announced_before_it_and_not_again(tmp_path, monk
     with compiling.compile_notice(run, lambda: "combination B", "reference", stream=stream, enabled=False):
         run()
     assert stream.getvalue() == ""
+
+
+def test_a_long_csv_write_has_a_progress_line_and_the_same_file(tmp_path, monkeypatch):
+    import numpy as np
+
+    from models import output
+    from models.timeseries import COLUMNS, TimeSeries
+    ts = TimeSeries(np.random.default_rng(1).random((20000, len(COLUMNS))))
+    ts.write_csv(tmp_path / "plain.csv")
+    monkeypatch.setattr(output, "LONG_WRITE_VALUES", 1000)
+    stream = io.StringIO()
+    output.write_series(ts, tmp_path / "timeseries.csv", stream=stream, poll=0.01)
+    assert "writing timeseries.csv (20000 rows" in stream.getvalue()
+    assert "100.0%" in stream.getvalue()
+    assert (tmp_path / "timeseries.csv").read_bytes() == (tmp_path / "plain.csv").read_bytes()

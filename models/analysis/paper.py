@@ -755,9 +755,10 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     """Run the seven variants, write figures, tables and the report. Returns (rows, table, failures)."""
     import time
     from ..output import write_run
-    from .study import run_variants
+    from .study import Phases, StudyProgress, run_variants
 
     t0 = time.perf_counter()
+    phases = Phases("paper", enabled=progress)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "variants").mkdir(exist_ok=True)
 
@@ -773,6 +774,8 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     # each variant again from its operating point to its limit cycle: saturation, convergence time, axle
     # torques, the energy without the start (reference solver; its own runs, so Table 3 stays the study's)
     sat_runs, sat_notes = {}, []
+    phases.begin(f"the figures of merit: {len(good)} saturation runs from the operating points (reference solver)")
+    sat_bar = StudyProgress("paper: saturation runs", max(1, len(good)), enabled=progress)
     for o, row in zip(good, rows):
         try:
             ts_sat, merit = saturation_run(o.result.params, o.result.params.simulation.t_end)
@@ -780,10 +783,13 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
             row.update(merit)
         except Exception as exc:  # the variant has no operating point, or the run diverged: say so
             sat_notes.append(f"{o.name}: no saturation run ({type(exc).__name__}: {str(exc).splitlines()[0]})")
+        sat_bar.step(o)
+    phases.begin("the axle modes' growth rates")
     for o, row in zip(good, rows):
         row["axle_growth_rate_1_s"] = axle_growth_rate(o.result.params)
     table = table3(rows)
     claim_list = claims(rows, params)
+    phases.begin("the figures (fig3 to fig7)")
     figure_adhesion(params, out_dir / "fig3_adhesion.png")
     figure_variants(good, "damping", out_dir / "fig4_damping.png", out_dir / "fig4_damping.csv", sat_runs)
     figure_variants(good, "stiffness", out_dir / "fig5_stiffness.png", out_dir / "fig5_stiffness.csv", sat_runs)
@@ -795,6 +801,7 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     write_csv(out_dir / "table3.csv", table)
     write_csv(out_dir / "variants.csv", rows)
     (out_dir / "config.toml").write_text(params.to_toml(), encoding="utf-8")
+    phases.begin("the report: the stability section")
     sections = [merit_section(rows, params, sat_notes), stability_section(params), *extra_sections]
     write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0, sections)
     return rows, table, failures, claim_list

@@ -74,6 +74,21 @@ class StudyProgress:
         self.stream.flush()
 
 
+class Phases:
+    """A line on stderr as each phase of a command's work after its progress bar begins (``paper``'s
+    saturation runs, figures, report), with the time since the command began."""
+
+    def __init__(self, label, stream=None, enabled=True, clock=time.perf_counter):
+        self.label, self.enabled, self.clock = label, enabled, clock
+        self.stream = stream or sys.stderr
+        self.start = clock()
+
+    def begin(self, text):
+        if self.enabled:
+            self.stream.write(f"{self.label}: {text} ({self.clock() - self.start:.1f} s so far)\n")
+            self.stream.flush()
+
+
 def default_jobs():
     return os.cpu_count() or 1
 
