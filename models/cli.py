@@ -37,10 +37,10 @@ def cmd_simulate(args) -> int:
         return 1
     write_run(out_dir, result)
     written = "timeseries.csv, config.toml, summary.json"
-    if not args.no_plot and "timeseries_file" not in result.extra and not result.timeseries.drive_names:
-        from .analysis.figures import overview  # a streamed run's series is not in memory
-        overview(result.timeseries, out_dir / "overview.png", f"{Path(args.config).name}: {result.solver}", params)
-        written += ", overview.png"
+    if not args.no_plot and "timeseries_file" not in result.extra:
+        from .analysis.figures import draw_run, run_title  # a streamed run's series is not in memory
+        written += "".join(", " + name for name in draw_run(
+            result, out_dir, run_title(Path(args.config).name, result.solver, args.set or ())))
     s = result.summary()
     print(f"{s['solver']}: {s['steps']} steps of h = {s['h_s']:g} s to t = {s['t_end_s']:g} s "
           f"in {s['wall_time_s']:.3f} s wall")
