@@ -296,11 +296,21 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
     if plot:
-        from .sweep_figures import draw_sweep
-        drawn = draw_sweep(out_dir, param_specs, solver)
+        drawn = _draw(out_dir, param_specs, solver)
         if progress and drawn:
             print(f"sweep: figures of merit against the varied parameters in {drawn}", file=sys.stderr)
     return out
+
+
+def _draw(out_dir, param_specs, solver):
+    """``sweep.png`` from ``sweep.csv`` (``sweep_figures.sweep_figure``), titled with the ``--param`` specs and
+    the solver; each ``--param`` one axis (the first key it sets). Returns its path, or None."""
+    from .sweep_figures import sweep_figure
+    rows = sweep_summary(out_dir)
+    varied = [[f"{section}.{key}" for section, key in parse_param(spec)[0]] for spec in param_specs]
+    title = f"sweep of {len(rows)} variants ({solver}): " + "; ".join(f"--param {s}" for s in param_specs)
+    path = Path(out_dir) / "sweep.png"
+    return path if rows and sweep_figure(rows, varied, path, title) else None
 
 
 def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local, progress, force,
@@ -364,7 +374,7 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
         elif scheduler or dask_local:
             from .sweep_dask import run_dask
             used = run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks,
-                            BATCH_SIZE, _connect)
+                            BATCH_SIZE, _connect, (run_batch, run_variant))
         else:
             if chunks:
                 _run_batches(chunks, solver, keep_timeseries, checks, pool, finish_chunk, finish_table, died)

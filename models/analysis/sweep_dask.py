@@ -31,12 +31,12 @@ def cluster_threads(client):
     return max(1, sum(client.nthreads().values()))
 
 
-def dask_task(items, solver, keep_timeseries, checks):
+def dask_task(items, solver, keep_timeseries, checks, run_batch, run_variant):
     """Runs on a worker: (the worker's address, the outcomes of ``items``): with ``checks`` the batched run of
-    one batch key (``sweep.run_batch``), without them each variant alone (``sweep.run_variant``)."""
+    one batch key (``run_batch``, ``sweep.run_batch``), without them each variant alone (``run_variant``,
+    ``sweep.run_variant``; both passed in, by name, as ``sweep`` imports this module)."""
     from distributed import get_worker
 
-    from .sweep import run_batch, run_variant
     if checks is None:
         outcomes = [run_variant(key, p, solver, keep_timeseries) for key, p in items]
     else:
@@ -44,12 +44,13 @@ def dask_task(items, solver, keep_timeseries, checks):
     return get_worker().address, outcomes
 
 
-def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks, most, connect):
+def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks, most, connect,
+             runners):
     """Run ``todo`` ((key, params) pairs) on Dask: the variants of ``groups`` (lists of (key, params) of one
     batch key) in chunks of :func:`chunk_size`, the others one task each; ``finish_chunk(outcomes)`` in this
     process as each task finishes. ``connect(Client, address)`` makes the client of ``scheduler``; else a local
-    cluster of ``dask_local`` worker processes of one thread each. Returns the addresses of the workers that
-    ran a task."""
+    cluster of ``dask_local`` worker processes of one thread each. ``runners``: (``sweep.run_batch``,
+    ``sweep.run_variant``). Returns the addresses of the workers that ran a task."""
     try:
         from dask.distributed import Client, LocalCluster
         from dask.distributed import as_completed as dask_completed
@@ -73,7 +74,7 @@ def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk,
                           for i in range(0, len(items), size)]
             grouped = {key for items in groups for key, _ in items}
             tasks += [([(key, p)], None) for key, p in todo if key not in grouped]
-            futures = [client.submit(dask_task, items, solver, keep_timeseries, chunk_checks, pure=False,
+            futures = [client.submit(dask_task, items, solver, keep_timeseries, chunk_checks, *runners, pure=False,
                                      key=f"{'batch' if chunk_checks else 'variant'}-{items[0][0]}-{len(items)}")
                        for items, chunk_checks in tasks]
             for fut in dask_completed(futures):

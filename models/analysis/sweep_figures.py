@@ -116,20 +116,3 @@ def _multiples(plt, rows, varied, axes):
             a.legend(loc="best")
     return fig
 
-
-def draw_sweep(out_dir, param_specs, solver):
-    """``sweep.png`` in ``out_dir`` from its ``sweep.csv``; its title names the ``--param`` specs and the
-    solver. Returns the path, or None if there was nothing to draw."""
-    from pathlib import Path
-
-    from .sweep import SUMMARY_COLUMNS, sweep_summary
-    rows = sweep_summary(out_dir)
-    if not rows:
-        return None
-    from .sweep import parse_param
-    varied = [[f"{section}.{key}" for section, key in parse_param(spec)[0]] for spec in param_specs]
-    if any(c not in rows[0] for cols in varied for c in cols):  # not this sweep's table: every column alone
-        varied = [[c] for c in rows[0] if c != "key" and c not in SUMMARY_COLUMNS]
-    path = Path(out_dir) / "sweep.png"
-    title = f"sweep of {len(rows)} variants ({solver}): " + "; ".join(f"--param {s}" for s in param_specs)
-    return path if sweep_figure(rows, varied, path, title) else None
