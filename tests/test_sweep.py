@@ -124,6 +124,7 @@ def test_a_dask_cluster_of_4_workers_runs_tasks_on_all_4_with_the_pool_results(t
     _, counts = sw.run_sweep(SHORT, specs, tmp_path / "dask", "reference", dask_local=4, progress=False)
     assert counts["run"] == 16 and counts["failed"] == 0
     assert counts["dask_workers"] == 4
+    assert (tmp_path / "dask" / "sweep.png").stat().st_size > 10_000  # the figures of merit, drawn at the end
     a, b = rows(tmp_path / "pool"), rows(tmp_path / "dask")
     for r in a + b:
         r.pop("wall_time_s")

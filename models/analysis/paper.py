@@ -789,11 +789,14 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
         row["axle_growth_rate_1_s"] = axle_growth_rate(o.result.params)
     table = table3(rows)
     claim_list = claims(rows, params)
-    phases.begin("the figures (fig3 to fig7)")
+    phases.begin("figure 3 of 7: fig3_adhesion.png")
     figure_adhesion(params, out_dir / "fig3_adhesion.png")
+    phases.begin("figure 4 of 7: fig4_damping.png")
     figure_variants(good, "damping", out_dir / "fig4_damping.png", out_dir / "fig4_damping.csv", sat_runs)
+    phases.begin("figure 5 of 7: fig5_stiffness.png")
     figure_variants(good, "stiffness", out_dir / "fig5_stiffness.png", out_dir / "fig5_stiffness.csv", sat_runs)
     base_name = row_names("damping")[0]
+    phases.begin("figures 6 and 7 of 7: fig6_spectrogram.png, fig7_axle_torque.png")
     if base_name in sat_runs:
         figure_spectrogram(sat_runs[base_name], out_dir / "fig6_spectrogram.png",
                            f"Base case ({base_name}) from its operating point: onset and growth")
