@@ -4,7 +4,7 @@ Whether numba's disk cache holds a kernel cannot be asked before the call throug
 so this package notes it itself: after a kernel's first call in a process returns, a marker file named by a
 hash of the kernel's combination, the source stamp (``models.numba_cache.source_stamp``), numba's and
 Python's versions is written next to numba's cache (``NUMBA_CACHE_DIR`` if set, else ``models/__pycache__``,
-where numba caches ``models/kernels.py``). No marker: the call compiles, and the line says so before it
+where numba caches ``models/kernels.py``, or where that is not writable ``~/.cache/wheelset-drive``). No marker: the call compiles, and the line says so before it
 starts. A marker but a call still busy after ``SLOW_LOAD`` seconds (numba's cache cleared, or a loaded
 machine): a line says that at that time. Either way the line after the call gives the time taken.
 """
@@ -33,7 +33,12 @@ def _marker(key):
     import numba
 
     from .numba_cache import source_stamp
-    folder = os.environ.get("NUMBA_CACHE_DIR") or str(Path(__file__).resolve().parent / "__pycache__")
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if not folder:
+        here = Path(__file__).resolve().parent
+        folder = here / "__pycache__"
+        if not os.access(folder if folder.exists() else here, os.W_OK):  # an installed, read-only package
+            folder = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "wheelset-drive"
     digest = hashlib.sha256("\0".join((key, source_stamp(), numba.__version__, sys.version)).encode()).hexdigest()
     return Path(folder) / "wheelset-drive-compiled" / digest[:24]
 
