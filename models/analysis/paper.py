@@ -769,7 +769,7 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     """Run the seven variants, write figures, tables and the report. Returns (rows, table, failures)."""
     import time
     from ..output import write_run
-    from .study import run_variants
+    from .study import Phases, StudyProgress, run_variants
 
     t0 = time.perf_counter()
     note = short_t_k_note(params)
@@ -777,6 +777,7 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
         import warnings
         from ..checks import DriveWarning
         warnings.warn(note, DriveWarning, stacklevel=2)
+    phases = Phases("paper", enabled=progress)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "variants").mkdir(exist_ok=True)
 
@@ -792,6 +793,8 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     # each variant again from its operating point to its limit cycle: saturation, convergence time, axle
     # torques, the energy without the start (reference solver; its own runs, so Table 3 stays the study's)
     sat_runs, sat_notes = {}, []
+    phases.begin(f"the figures of merit: {len(good)} saturation runs from the operating points (reference solver)")
+    sat_bar = StudyProgress("paper: saturation runs", max(1, len(good)), enabled=progress)
     for o, row in zip(good, rows):
         try:
             ts_sat, merit = saturation_run(o.result.params, o.result.params.simulation.t_end)
@@ -799,14 +802,20 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
             row.update(merit)
         except Exception as exc:  # the variant has no operating point, or the run diverged: say so
             sat_notes.append(f"{o.name}: no saturation run ({type(exc).__name__}: {str(exc).splitlines()[0]})")
+        sat_bar.step(o)
+    phases.begin("the axle modes' growth rates")
     for o, row in zip(good, rows):
         row["axle_growth_rate_1_s"] = axle_growth_rate(o.result.params)
     table = table3(rows)
     claim_list = claims(rows, params)
+    phases.begin("figure 3 of 7: fig3_adhesion.png")
     figure_adhesion(params, out_dir / "fig3_adhesion.png")
+    phases.begin("figure 4 of 7: fig4_damping.png")
     figure_variants(good, "damping", out_dir / "fig4_damping.png", out_dir / "fig4_damping.csv", sat_runs)
+    phases.begin("figure 5 of 7: fig5_stiffness.png")
     figure_variants(good, "stiffness", out_dir / "fig5_stiffness.png", out_dir / "fig5_stiffness.csv", sat_runs)
     base_name = row_names("damping")[0]
+    phases.begin("figures 6 and 7 of 7: fig6_spectrogram.png, fig7_axle_torque.png")
     if base_name in sat_runs:
         figure_spectrogram(sat_runs[base_name], out_dir / "fig6_spectrogram.png",
                            f"Base case ({base_name}) from its operating point: onset and growth")
@@ -814,6 +823,7 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     write_csv(out_dir / "table3.csv", table)
     write_csv(out_dir / "variants.csv", rows)
     (out_dir / "config.toml").write_text(params.to_toml(), encoding="utf-8")
+    phases.begin("the report: the stability section")
     sections = [merit_section(rows, params, sat_notes), stability_section(params), *extra_sections]
     write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0, sections)
     return rows, table, failures, claim_list

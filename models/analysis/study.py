@@ -41,12 +41,17 @@ def _run_one(args):
 
 
 class StudyProgress:
-    """One progress line for a whole study: variants done of total, elapsed and estimated time left."""
+    """One progress line for a whole study: variants done of total, elapsed and estimated time left (from the
+    recent rate, ``models.results.TimeLeft``: the workers' start and the kernels' loading drop out of it)."""
 
-    def __init__(self, label, total, stream=None, enabled=True):
+    def __init__(self, label, total, stream=None, enabled=True, clock=time.perf_counter):
+        from ..results import TimeLeft
         self.label, self.total, self.enabled = label, total, enabled
         self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
+        self.clock = clock
+        self.start = clock()
+        self.left = TimeLeft(total, clock)
+        self.left.times[0] = self.start
         self.done = 0
         self.failed = 0
 
@@ -55,8 +60,10 @@ class StudyProgress:
         self.failed += 0 if outcome.ok else 1
         if not self.enabled:
             return
-        elapsed = time.perf_counter() - self.start
-        left = elapsed / self.done * (self.total - self.done)
+        now = self.clock()
+        self.left.record(self.done, now)
+        elapsed = now - self.start
+        left = self.left.seconds_left()
         bar = "#" * int(30 * self.done / self.total)
         status = "ok" if outcome.ok else "FAILED"
         msg = (f"{self.label} [{bar:<30}] {self.done}/{self.total}  {elapsed:6.1f} s, ~{left:5.1f} s left"
@@ -66,6 +73,21 @@ class StudyProgress:
         if tty and self.done == self.total:
             self.stream.write("\n")
         self.stream.flush()
+
+
+class Phases:
+    """A line on stderr as each phase of a command's work after its progress bar begins (``paper``'s
+    saturation runs, figures, report), with the time since the command began."""
+
+    def __init__(self, label, stream=None, enabled=True, clock=time.perf_counter):
+        self.label, self.enabled, self.clock = label, enabled, clock
+        self.stream = stream or sys.stderr
+        self.start = clock()
+
+    def begin(self, text):
+        if self.enabled:
+            self.stream.write(f"{self.label}: {text} ({self.clock() - self.start:.1f} s so far)\n")
+            self.stream.flush()
 
 
 def default_jobs():

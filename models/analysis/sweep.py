@@ -265,12 +265,13 @@ def prepare_sweep_out(out_dir, spec, force=False):
 
 
 def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=False, scheduler=None,
-              dask_local=None, progress=True, force=False, allow_large=False, batch=True):
+              dask_local=None, progress=True, force=False, allow_large=False, batch=True, plot=True):
     """Run (or resume) a sweep. Returns (rows, counts) with counts of run, skipped and failed variants.
     Refuses (before any run) a sweep beyond the size limits, and a folder holding a different sweep
     unless ``force``. ``batch``: with the reference solver, the variants that share a kernel combination
     (``models.reference.batch_key``) run together in the batched kernel, in chunks of up to ``BATCH_SIZE``
-    (the same results as one at a time); ``False``: every variant alone (``run_variant``)."""
+    (the same results as one at a time); ``False``: every variant alone (``run_variant``). ``plot``: draw
+    ``sweep.png``, the figures of merit against the varied parameters (``sweep_figures``), when the sweep ends."""
     from .study import effective_jobs
     check_sweep_size(base, param_specs, jobs or 1, allow_large, solver)
     table = [(variant_key(p), cols, p) for cols, p in variants(base, param_specs, allow_large, jobs or 1)]
@@ -280,7 +281,7 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
     columns = {key: cols for key, cols, _ in table}
     # the batched path (reference solver): variants sharing a kernel combination are advanced together; the
     # worker processes are forked once, after the kernels are loaded, and do the pre-run checks too
-    batches = _batch_groups(unique, solver) if solver == "reference" and batch else {}
+    batches = _batch_groups(unique, solver, progress) if solver == "reference" and batch else {}
     pool = None
     try:
         if batches and not (scheduler or dask_local) and (jobs or 1) > 1 and _worth_a_pool(unique):
@@ -291,11 +292,27 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
                 raise ConfigError(f"variant {columns[key]}: {checks[key][0]}")
         if scheduler:
             probe_scheduler(scheduler)  # before the folder is touched
-        return _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local,
-                            progress, force, table, unique, batches, checks, pool)
+        out = _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local,
+                           progress, force, table, unique, batches, checks, pool)
     finally:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
+    if plot:
+        drawn = _draw(out_dir, param_specs, solver)
+        if progress and drawn:
+            print(f"sweep: figures of merit against the varied parameters in {drawn}", file=sys.stderr)
+    return out
+
+
+def _draw(out_dir, param_specs, solver):
+    """``sweep.png`` from ``sweep.csv`` (``sweep_figures.sweep_figure``), titled with the ``--param`` specs and
+    the solver; each ``--param`` one axis (the first key it sets). Returns its path, or None."""
+    from .sweep_figures import sweep_figure
+    rows = sweep_summary(out_dir)
+    varied = [[f"{section}.{key}" for section, key in parse_param(spec)[0]] for spec in param_specs]
+    title = f"sweep of {len(rows)} variants ({solver}): " + "; ".join(f"--param {s}" for s in param_specs)
+    path = Path(out_dir) / "sweep.png"
+    return path if rows and sweep_figure(rows, varied, path, title) else None
 
 
 def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local, progress, force,
@@ -341,20 +358,25 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
             finish(outcome)
         sweep.write_table()  # current after every finished batch
 
-    # the batches: variants of one batch key in chunks; the others one at a time
-    chunks, alone = [], []
+    # the batches: variants of one batch key in chunks (on Dask cut by the cluster's threads, sweep_dask); the
+    # others one at a time
+    groups = [items for items in ([(key, by_key[key]) for key in keys if key in by_key] for keys in batches.values())
+              if items]
+    chunks = []
     n_workers = 1 if pool is None else pool._max_workers
-    for bkey, keys in batches.items():
-        items = [(key, by_key[key]) for key in keys if key in by_key]
+    for items in groups:
         size = max(1, min(BATCH_SIZE, -(-len(items) // (2 * n_workers))))
         chunks += [items[i:i + size] for i in range(0, len(items), size)]
     batched_keys = {key for chunk in chunks for key, _ in chunk}
     alone = [(key, p) for key, p in todo if key not in batched_keys]
+    used = set()
     try:
         if not todo:
             pass
         elif scheduler or dask_local:
-            _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_table, finish_chunk, chunks, checks)
+            from .sweep_dask import run_dask
+            used = run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks,
+                            BATCH_SIZE, _connect, (run_batch, run_variant))
         else:
             if chunks:
                 _run_batches(chunks, solver, keep_timeseries, checks, pool, finish_chunk, finish_table, died)
@@ -363,7 +385,10 @@ def _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, sche
                              finish_table, died)
     finally:
         sweep.write_table()  # also on Ctrl-C: the finished variants are listed as finished
-    return table, {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
+    counts = {"run": len(todo), "skipped": skipped, "failed": failed, "variants": len(unique)}
+    if scheduler or dask_local:
+        counts["dask_workers"] = len(used)  # the workers that ran a task
+    return table, counts
 
 
 #: Variants per batch at most (each holds its time series in memory until the batch is done).
@@ -388,7 +413,7 @@ def _worth_a_pool(unique):
     return False
 
 
-def _batch_groups(unique, solver):
+def _batch_groups(unique, solver, progress=False):
     """{batch key: [variant keys]} of the variants the batched kernel can take (``reference.batch_key``),
     groups of at least two; the kernels of every group are loaded here, before any worker forks."""
     from .. import reference
@@ -402,7 +427,7 @@ def _batch_groups(unique, solver):
             groups.setdefault(bkey, []).append(key)
     groups = {k: v for k, v in groups.items() if len(v) > 1}
     for bkey in groups:
-        reference.load_batched(bkey)
+        reference.load_batched(bkey, progress)
     return groups
 
 
@@ -506,37 +531,6 @@ def _batch_worker(items, solver, keep_timeseries, checks):
 def _worker(key, params, solver, keep_timeseries):
     """Runs in the worker process: looks ``run_variant`` up there (picklable by name)."""
     return run_variant(key, params, solver, keep_timeseries)
-
-
-def _run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish, finish_chunk=None, chunks=(), checks=None):
-    """The variants on Dask: each chunk (one batch key) as one task (:func:`run_batch`), the rest one task each."""
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed as dask_completed
-    except ImportError:
-        raise ConfigError("Dask is not installed: pip install 'wheelset-drive[dask]'") from None
-    cluster = None
-    try:
-        if scheduler:
-            client = _connect(Client, scheduler)
-        else:
-            cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
-            client = Client(cluster)
-        with client:
-            in_chunks = {key for chunk in chunks for key, _ in chunk}
-            futures = [client.submit(run_variant, key, p, solver, keep_timeseries, key=f"variant-{key}", pure=False)
-                       for key, p in todo if key not in in_chunks]
-            futures += [client.submit(run_batch, chunk, solver, keep_timeseries, {k: checks[k] for k, _ in chunk},
-                                      key=f"batch-{chunk[0][0]}-{len(chunk)}", pure=False) for chunk in chunks]
-            for fut in dask_completed(futures):
-                res = fut.result()
-                if isinstance(res, list):
-                    finish_chunk(res)
-                else:
-                    finish(res)
-    finally:
-        if cluster is not None:
-            cluster.close()
 
 
 #: Seconds to wait for a Dask scheduler before giving up with a message.
