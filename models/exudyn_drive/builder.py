@@ -5,9 +5,9 @@ mesh here, the motor (``motor.py``), the wheel–rail contact (``contact.py``), 
 from __future__ import annotations
 
 import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSystem, ... to MainSystem)
+import numpy as np
 from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinate,
-                                  ObjectConnectorCoordinateSpringDamper, ObjectConnectorCoordinateSpringDamperExt,
-                                  ObjectRotationalMass1D)
+                                  ObjectConnectorCoordinateSpringDamper, ObjectGenericODE2, ObjectRotationalMass1D)
 
 from ..initial import initial_state
 from .contact import CREEP_FUNCTIONS, _add_contact
@@ -136,10 +136,8 @@ def _add_couplings(mbs, d, items):
         if gear == "constraint":
             obj = ObjectConnectorCoordinateSpringDamper(markerNumbers=[m["gear"], wheel], stiffness=k,
                                                         damping=c, name=pre + "axle_" + side)
-        else:  # force on q_wheel − χ·q_pinion; generalized forces scale with the same factors
-            obj = ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], wheel], stiffness=k,
-                                                           damping=c, factor0=chi, factor1=1.0,
-                                                           name=pre + "axle_" + side)
+        else:
+            obj = _reduced_axle_half(mbs, items, side, k, c, chi)
         items.objects["axle_" + side] = mbs.AddObject(obj)
     if gear == "constraint":  # q_gear = χ·q_pinion
         items.objects["gear_mesh"] = mbs.AddObject(ObjectConnectorCoordinate(
@@ -147,3 +145,27 @@ def _add_couplings(mbs, d, items):
     else:
         items.objects["gear_mesh"] = None
 
+
+
+def _reduced_axle_half(mbs, items, side, k, c, chi):
+    """An axle half of the reduced form: torque k·Δ + c·Δ̇ on Δ = q_wheel − χ·q_pinion, acting on the pinion
+    with χ and on the wheel with −1 — the potential ½·k·Δ², i.e. the constant stiffness matrix
+    k·[[χ², −χ], [−χ, 1]] on (q_pinion, q_wheel) (and c the same on the speeds). An ``ObjectGenericODE2``
+    over the pinion and wheel nodes with these constant matrices and no force function, so that Exudyn's
+    own linearization of it is exact with its default settings (that of
+    ``ObjectConnectorCoordinateSpringDamperExt``, the same force, ignores its factors in Exudyn 1.13.6,
+    docs/exudyn.md). Its Jacobian function adds nothing: with one, Exudyn adds the constant matrices
+    themselves to the Jacobian (without one it differentiates them numerically, to about 1e-9); the explicit
+    solvers never call it, and the item allocates nothing per step. Over a user's wheel node of several
+    coordinates the matrices span all of them, the entries only on the wheel's angle."""
+    n_pinion, n_wheel = items.nodes["pinion"], items.nodes["wheel_" + side]
+    size = 1 + len(mbs.GetNode(n_wheel)["referenceCoordinates"])
+    j = 1 + items.wheel_coordinates["wheel_" + side]
+    shape = np.zeros((size, size))
+    shape[0, 0], shape[0, j], shape[j, 0], shape[j, j] = chi * chi, -chi, -chi, 1.0
+    zero = np.zeros((size, size))
+
+    def jacobian(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        return zero  # beyond fODE2·K + fODE2_t·D, which Exudyn adds itself
+    return ObjectGenericODE2(nodeNumbers=[n_pinion, n_wheel], massMatrix=zero, stiffnessMatrix=k * shape,
+                             dampingMatrix=c * shape, jacobianUserFunction=jacobian, name=items.name + ".axle_" + side)

@@ -29,15 +29,12 @@ def reduction_matrix(mbs, items, chi, size):
 
 
 def settings_for(items):
-    """Simulation settings that make Exudyn's own linearization of these drives exact: the Ext
-    spring-damper's analytic Jacobian ignores its factors, so the reduced form needs numerical
-    differentiation of connectors. ``items``: a ``DriveItems``, a list of them, or ``VehicleItems``."""
-    drives = getattr(items, "drives", None) or (items if isinstance(items, (list, tuple)) else [items])
-    ss = exu.SimulationSettings()
-    if any(d.gear == "reduced" for d in drives):
-        ss.staticSolver.newton.numericalDifferentiation.forODE2Connectors = True
-        ss.timeIntegration.newton.numericalDifferentiation.forODE2Connectors = True
-    return ss
+    """Simulation settings for Exudyn's own linearization of these drives: Exudyn's defaults. Every gear form
+    is linearized exactly with them (the reduced form's axle halves are constant-matrix ``ObjectGenericODE2``
+    items, whose Jacobian Exudyn computes exactly; docs/exudyn.md), so a plain ``ComputeLinearizedSystem()``
+    or ``ComputeODE2Eigenvalues()`` is right too. ``items``: a ``DriveItems``, a list of them, or
+    ``VehicleItems`` (kept so that every caller states which drives it linearizes)."""
+    return exu.SimulationSettings()
 
 
 def drive_tractive_force(mbs, items):

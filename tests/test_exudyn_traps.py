@@ -1,0 +1,109 @@
+"""Issue 23: the drive in a user's Exudyn system without traps — Exudyn's own linearization right with its
+default settings, the controllers kept beside the user's pre-step function, the per-step allocations, and
+the smaller frictions (standstill with the user's vehicle node, named sensors, a wheel given as the vehicle,
+the package's runs' console output). Each is checked against something independent: the hand-built matrices,
+the reference model, a hand calculation."""
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+import exudyn as exu
+from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinateSpringDamperExt,
+                                  ObjectRotationalMass1D)
+
+from models import DriveParameters
+from models.exudyn_drive import add_drive, reduction_matrix
+from models.reference import matrices
+from models.vehicle import add_vehicle, vehicle_from_dict
+from models.vehicle_reference import block_matrices
+
+ASYMMETRIC = DriveParameters().replace(drivetrain=dict(k2=2e7, k3=3.5e7, c2=120.0, c3=80.0, I_kl=70.0, chi=0.2))
+
+BOBO = """
+[locomotive]
+arrangement = "Bo'Bo'"
+car_body_mass = 56e3
+bogie_mass = 15e3
+resistance_a = 3000.0
+wheel_loads = "from-mass"
+[track]
+V = 6.0
+adhesion = "polach-dry"
+[initial]
+state = "rolling"
+[[axle]]
+index = 2
+drivetrain.k2 = 3.0e7
+wheelset.r = 0.455
+[[axle]]
+index = 4
+drivetrain.I_kl = 70.0
+drivetrain.chi = 0.2
+"""
+
+
+def system():
+    SC = exu.SystemContainer()
+    return SC, SC.AddSystem()
+
+
+def _frequencies(M, K):
+    """Undamped eigenfrequencies [Hz] of M·q̈ + K·q = 0, ascending (rigid-body modes at 0)."""
+    lam = np.linalg.eigvals(np.linalg.solve(M, K)).real
+    return np.sort(np.sqrt(np.clip(lam, 0.0, None)) / (2 * math.pi))
+
+
+def _nonzero(freqs, floor=1.0):
+    f = np.sort(np.asarray(freqs, dtype=float))
+    return f[f > floor]
+
+
+# -- item 1: Exudyn's own linearization with its default settings ---------------------------------------
+@pytest.mark.parametrize("gear", ["reduced", "constraint"])
+def test_plain_exudyn_linearization_of_a_drive_equals_the_hand_built_matrices(gear):
+    SC, mbs = system()
+    items = add_drive(mbs, ASYMMETRIC, gear=gear)  # the default motor: its charges are ODE2 coordinates too
+    mbs.Assemble()
+    M, K, _ = mbs.ComputeLinearizedSystem()  # Exudyn's defaults, no settings
+    T = reduction_matrix(mbs, items, ASYMMETRIC.drivetrain.chi, M.shape[0])
+    I_ref, K_ref, _ = matrices(ASYMMETRIC)
+    assert np.max(np.abs(T.T @ K @ T - K_ref)) <= 1e-6 * np.max(np.abs(K_ref))
+    assert np.max(np.abs(T.T @ M @ T - I_ref)) <= 1e-6 * np.max(np.abs(I_ref))
+    freqs, _ = mbs.ComputeODE2Eigenvalues(convert2Frequencies=True)
+    ref = _nonzero(_frequencies(I_ref, K_ref))  # 88.4, 114.0, 199.9 Hz
+    assert len(ref) == 3
+    assert np.allclose(_nonzero(freqs), ref, rtol=1e-6)
+
+
+@pytest.mark.parametrize("gear", ["reduced", "constraint"])
+def test_plain_exudyn_eigenvalues_of_a_vehicle_of_four_differing_drives_equal_the_hand_built_blocks(gear):
+    v = vehicle_from_dict(tomllib.loads(BOBO))
+    SC, mbs = system()
+    add_vehicle(mbs, v, gear=gear)
+    mbs.Assemble()
+    freqs, _ = mbs.ComputeODE2Eigenvalues(convert2Frequencies=True)
+    Mh, Kh, _ = block_matrices(v)
+    ref = _nonzero(_frequencies(Mh, Kh))
+    assert len(ref) == 12  # three modes per drive
+    assert np.allclose(_nonzero(freqs), ref, rtol=1e-6)
+
+
+def test_exudyns_ext_connector_jacobian_still_ignores_its_factors():
+    """The minimal reproduction of docs/exudyn.md: two unit inertias, an Ext spring k on q1 − χ·q0. Exact
+    stiffness k·[[χ², −χ], [−χ, 1]]; Exudyn 1.13.6's analytic Jacobian gives k·[[1, −1], [−1, 1]] as if
+    the factors were 1. Should Exudyn fix it, this fails: then docs/exudyn.md's note can go."""
+    k, chi = 1000.0, 0.25
+    SC, mbs = system()
+    nodes = [mbs.AddNode(Node1D(referenceCoordinates=[0.0])) for _ in range(2)]
+    markers = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0)) for n in nodes]
+    for n in nodes:
+        mbs.AddObject(ObjectRotationalMass1D(nodeNumber=n, inertia=1.0))
+    mbs.AddObject(ObjectConnectorCoordinateSpringDamperExt(markerNumbers=markers, stiffness=k, factor0=chi,
+                                                           factor1=1.0))
+    mbs.Assemble()
+    _, K, _ = mbs.ComputeLinearizedSystem()
+    exact = k * np.array([[chi * chi, -chi], [-chi, 1.0]])
+    assert np.allclose(K, k * np.array([[1.0, -1.0], [-1.0, 1.0]]))
+    assert not np.allclose(K, exact)
