@@ -107,3 +107,71 @@ def test_exudyns_ext_connector_jacobian_still_ignores_its_factors():
     exact = k * np.array([[chi * chi, -chi], [-chi, 1.0]])
     assert np.allclose(K, k * np.array([[1.0, -1.0], [-1.0, 1.0]]))
     assert not np.allclose(K, exact)
+
+
+# -- item 2: the controllers beside the user's pre-step function ----------------------------------------
+FOC = ['supply.kind="foc"', "supply.T_s=5e-4", 'initial.currents="steady-state"', "simulation.t_end=0.1",
+       "simulation.output_dt=5e-4"]
+
+
+def _foc_run(params, attach):
+    """A user's own script: the drive, the user's pre-step function attached by ``attach(mbs, fn)``, one
+    ``SolveDynamic`` with RK44 at the parameters' step; returns (time series, the user's call times)."""
+    from models.exudyn_drive import timeseries_from_sensors
+    from models.exudyn_solver import solver_settings
+    SC, mbs = system()
+    items = add_drive(mbs, params)
+    calls = []
+
+    def mine(mbs, t):
+        calls.append(t)
+        return True
+    attach(mbs, mine)
+    mbs.Assemble()
+    s = params.simulation
+    ss = solver_settings(items, "exudyn-rk4", s.output_dt)
+    ss.timeIntegration.endTime = s.t_end
+    ss.timeIntegration.numberOfSteps = int(round(s.t_end / s.h))
+    mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
+    return timeseries_from_sensors(mbs, items)[0], calls
+
+
+def test_foc_beside_the_users_pre_step_function_gives_the_references_torque():
+    from models import loads_config, simulate
+    from models.exudyn_drive import add_user_prestep
+    p = loads_config("", FOC)
+    ts, calls = _foc_run(p, add_user_prestep)
+    ref = simulate(p, "reference", progress=False).timeseries
+    n_steps = int(round(p.simulation.t_end / p.simulation.h))
+    assert len(calls) == n_steps and calls[0] == pytest.approx(p.simulation.h)  # Exudyn's t: the step's end
+    for col in ("T_motor", "i_s_alpha", "omega_motor", "T_ref"):
+        scale = np.max(np.abs(ref[col]))
+        assert scale > 0 and np.max(np.abs(ts[col] - ref[col])) <= 1e-6 * scale, col
+
+
+def test_a_pre_step_function_set_before_the_drive_is_kept_and_said():
+    from models import loads_config, simulate
+    from models.checks import DriveWarning
+    p = loads_config("", FOC[:-2] + ["simulation.t_end=0.02", "simulation.output_dt=5e-4"])
+    SC, mbs = system()
+    calls = []
+    mbs.SetPreStepUserFunction(lambda mbs, t: calls.append(t) or True)
+    with pytest.warns(DriveWarning, match="add_user_prestep"):
+        items = add_drive(mbs, p)
+    mbs.Assemble()
+    ss = exu.SimulationSettings()
+    ss.timeIntegration.endTime, ss.timeIntegration.numberOfSteps = 0.02, 200
+    ss.solution.file.write = False
+    mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
+    assert len(calls) == 200 and items.controller.version == 40  # T_s = 5e-4: 40 samples in 20 ms
+
+
+def test_a_pre_step_function_that_replaces_the_drives_is_reported_at_solve_time():
+    from models import loads_config
+    from models.exudyn_drive import PreStepReplaced
+    p = loads_config("", FOC)
+    with pytest.raises(exu.ExudynError) as err:
+        _foc_run(p, lambda mbs, fn: mbs.SetPreStepUserFunction(fn))
+    cause = err.value.__cause__
+    assert isinstance(cause, PreStepReplaced)
+    assert "'mine'" in str(cause) and "add_user_prestep" in str(cause) and "0 Nm" in str(cause)

@@ -65,7 +65,8 @@ against the reference model (1e-6) would catch any inconsistency.
 """
 from .builder import GEAR_FORMS, add_drive
 from .contact import CREEP_FUNCTIONS, SYMBOLIC_MAX_COORDINATES, add_vehicle_mass, esym, symbolic_mu
-from .controller import CONTROLLERS_KEY, PRESTEP_KEY, DriveController, add_prestep, run_controllers
+from .controller import (CONTROLLERS_KEY, PRESTEP_KEY, DriveController, PreStepReplaced, add_prestep, add_user_prestep,
+                         run_controllers)
 from .items import DRIVES_KEY, GROUND_NAME, DriveItems, rail_ground
 from .linearization import OVT, drive_tractive_force, linearized_mechanics, reduction_matrix, settings_for
 from .motor import MOTOR_COORDINATES, MOTOR_FORMS
@@ -73,7 +74,7 @@ from .sensors import sensor_data, sensor_states, timeseries_from_sensors
 
 __all__ = ["add_drive", "DriveItems", "GEAR_FORMS", "MOTOR_FORMS", "CREEP_FUNCTIONS", "MOTOR_COORDINATES",
            "add_vehicle_mass", "symbolic_mu", "SYMBOLIC_MAX_COORDINATES",
-           "DriveController", "run_controllers", "add_prestep",
+           "DriveController", "run_controllers", "add_prestep", "add_user_prestep", "PreStepReplaced",
            "sensor_data", "sensor_states", "timeseries_from_sensors",
            "linearized_mechanics", "settings_for", "reduction_matrix", "drive_tractive_force",
            "rail_ground", "GROUND_NAME", "DRIVES_KEY", "PRESTEP_KEY", "CONTROLLERS_KEY", "OVT", "esym"]

@@ -1,7 +1,10 @@
 """The controlled supply and the pre-step plumbing: :class:`DriveController`, the inverter and its
 control (``electric``) as the sampled-data system it is, and :func:`run_controllers`, the system's
 pre-step user function that samples every drive controller and runs the functions of :func:`add_prestep`
-(e.g. the wheel loads of a load transfer) at the start of each step."""
+(e.g. the wheel loads of a load transfer) at the start of each step, then the user's own pre-step functions
+of :func:`add_user_prestep`. A system has one pre-step function: a watch (:func:`_watch_prestep`, a sensor
+user function Exudyn evaluates at every sensor output) stops the solve with :class:`PreStepReplaced` if
+``run_controllers`` has stopped running because the user's ``mbs.SetPreStepUserFunction`` replaced it."""
 from __future__ import annotations
 
 import math
@@ -18,27 +21,101 @@ OVT = exu.OutputVariableType
 esym = exu.symbolic
 CONTROLLERS_KEY = "wheelset_drive_controllers"  # in mbs.variables: the drive controllers of that system
 PRESTEP_KEY = "wheelset_drive_prestep"  # in mbs.variables: functions f(mbs, t_start) run before each step
+USER_PRESTEP_KEY = "wheelset_drive_user_prestep"  # in mbs.variables: the user's f(mbs, t) (Exudyn's arguments)
+HEARTBEAT_KEY = "wheelset_drive_prestep_heartbeat"  # in mbs.variables: Exudyn's t of run_controllers' last call
+WATCH_NAME = "wheelset_drive.prestep_watch"  # the watch sensor's name (one per system)
 
 
 def add_prestep(mbs, function):
     """Run ``function(mbs, t_start)`` at the start of every step (with the drive controllers), ``t_start``
     the start of the coming step. Installs the system's pre-step function :func:`run_controllers`."""
     mbs.variables.setdefault(PRESTEP_KEY, []).append(function)
+    install_prestep(mbs)
+
+
+def add_user_prestep(mbs, function):
+    """The user's own pre-step function beside the drives': ``function(mbs, t)`` is called at the start of
+    every step exactly as ``mbs.SetPreStepUserFunction(function)`` would call it (``t`` the *end* of the
+    coming step, Exudyn's convention; return False to stop the solve), after the drives' controllers.
+    Use it instead of ``mbs.SetPreStepUserFunction`` in a system with drives: a system has one pre-step
+    function, and the drives' is :func:`run_controllers`. Any number of functions, called in the order added."""
+    if not callable(function):
+        raise ValueError(f"add_user_prestep(function={function!r}): must be a function f(mbs, t) -> bool")
+    mbs.variables.setdefault(USER_PRESTEP_KEY, []).append(function)
+    install_prestep(mbs)
+
+
+def install_prestep(mbs):
+    """Make :func:`run_controllers` the system's pre-step function, keeping a pre-step function the user set
+    before (it is then called by ``run_controllers`` as by :func:`add_user_prestep`, and a ``DriveWarning``
+    says so), and add the watch that reports its later replacement at solve time."""
+    current = mbs.GetPreStepUserFunction()
+    current = current.get("function") if isinstance(current, dict) else current
+    if callable(current) and current is not run_controllers:
+        import warnings
+
+        from ..checks import DriveWarning
+        mbs.variables.setdefault(USER_PRESTEP_KEY, []).append(current)
+        warnings.warn(f"the system's pre-step function {getattr(current, '__name__', current)!r} was set before the "
+                      f"drives': the drives' run_controllers now calls it every step after the controllers (as "
+                      f"add_user_prestep(mbs, function) does); set your pre-step functions with add_user_prestep",
+                      DriveWarning, stacklevel=4)
     mbs.SetPreStepUserFunction(run_controllers)
+    _watch_prestep(mbs)
 
 
 def run_controllers(mbs, t):
     """Sample every drive controller of ``mbs`` that is due at the start of the coming step. Installed by
     :func:`add_drive` as the system's pre-step user function; a script with a pre-step function of its own
-    calls this from it. Exudyn calls a pre-step function with ``t`` the *end* of the coming step and the
-    state at its start: the step starts at ``t − h``, h the solver's current step size."""
+    passes it to :func:`add_user_prestep` (or calls this from it). Exudyn calls a pre-step function with ``t``
+    the *end* of the coming step and the state at its start: the step starts at ``t − h``, h the solver's
+    current step size. Records ``t`` for the watch (:func:`_watch_prestep`)."""
+    mbs.variables[HEARTBEAT_KEY] = t
     solver = mbs.sys.get("dynamicSolver")
     h = solver.it.currentStepSize if solver is not None else 0.0
     for function in mbs.variables.get(PRESTEP_KEY, ()):
         function(mbs, t - h)
     for ctrl in mbs.variables.get(CONTROLLERS_KEY, ()):
         ctrl.sample(mbs, t - h)
-    return True
+    go_on = True
+    for function in mbs.variables.get(USER_PRESTEP_KEY, ()):
+        go_on = (function(mbs, t) is not False) and go_on
+    return go_on
+
+
+class PreStepReplaced(RuntimeError):
+    """The system's pre-step function no longer runs the drives' controllers and per-step functions (the
+    user's ``mbs.SetPreStepUserFunction`` replaced :func:`run_controllers`): raised by the watch at the first
+    sensor output of a solve after it; Exudyn stops the solve with it as the cause."""
+
+
+def _watch_prestep(mbs):
+    """Once per system, a ``SensorUserFunction`` (no data stored) that Exudyn evaluates at every sensor output
+    (``solution.sensors.writePeriod``) after a step ending at ``t``: :func:`run_controllers` must have run
+    for that step, i.e. recorded that very ``t``. If it did not, the pre-step function was replaced and the
+    drives' controllers (the motors' voltages) and per-step functions (the wheel loads) are frozen: it raises
+    :class:`PreStepReplaced`, naming the remedy. The solve's first output, before any step, is not checked."""
+    if WATCH_NAME in (mbs.GetSensor(i).get("name") for i in range(mbs.systemData.NumberOfSensors())):
+        return
+    from exudyn.itemInterface import SensorUserFunction
+
+    def watch(mbs, t, sensorNumbers, factors, configuration):
+        solver = mbs.sys.get("dynamicSolver")
+        if solver is None or t <= solver.it.startTime:
+            return [0.0]
+        beat = mbs.variables.get(HEARTBEAT_KEY)
+        if beat is None or abs(beat - t) > 1e-9 * max(1.0, abs(t)):
+            current = mbs.GetPreStepUserFunction()
+            current = current.get("function") if isinstance(current, dict) else current
+            raise PreStepReplaced(
+                f"the system's pre-step function is {getattr(current, '__name__', current)!r}, which does not run "
+                f"the drives' run_controllers (last run at t = {beat!r}, now t = {t:.6g} s): the drives' controllers "
+                f"and per-step functions stopped, so an FOC motor would give 0 Nm. A system has one pre-step "
+                f"function: give yours with models.exudyn_drive.add_user_prestep(mbs, function) instead of "
+                f"mbs.SetPreStepUserFunction, or call run_controllers(mbs, t) from it")
+        return [0.0]
+    mbs.AddSensor(SensorUserFunction(sensorNumbers=[], factors=[], sensorUserFunction=watch, storeInternal=False,
+                                     writeToFile=False, name=WATCH_NAME))
 
 
 class DriveController:
@@ -100,7 +177,7 @@ class DriveController:
 
     def attach(self, mbs):
         mbs.variables.setdefault(CONTROLLERS_KEY, []).append(self)
-        mbs.SetPreStepUserFunction(run_controllers)
+        install_prestep(mbs)
         self._get = mbs.GetNodeOutput
         items = self.items
         self._n_rotor, self._n_motor = items.nodes["rotor"], items.nodes["motor"]
