@@ -175,3 +175,58 @@ def test_a_pre_step_function_that_replaces_the_drives_is_reported_at_solve_time(
     cause = err.value.__cause__
     assert isinstance(cause, PreStepReplaced)
     assert "'mine'" in str(cause) and "add_user_prestep" in str(cause) and "0 Nm" in str(cause)
+
+
+# -- item 4: the per-step allocations ---------------------------------------------------------------------
+def _allocations_per_step(build, h=1e-4):
+    """(arrays, vectors, matrices) Exudyn allocates per RK44 step of the system ``build(mbs)`` adds: the
+    difference of ``exudyn.special.InfoStat`` between a run of 400 and one of 200 steps, over 200."""
+    from models.exudyn_solver import solver_settings
+    counts = []
+    for n_steps in (200, 400):
+        SC, mbs = system()
+        drives = build(mbs)
+        mbs.Assemble()
+        ss = solver_settings(drives, "exudyn-rk4", 5 * h)
+        ss.timeIntegration.endTime, ss.timeIntegration.numberOfSteps = n_steps * h, n_steps
+        before = np.array(exu.special.InfoStat(False))
+        mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
+        counts.append(np.array(exu.special.InfoStat(False)) - before)
+    return (counts[1] - counts[0])[[0, 2, 4]] / 200
+
+
+def test_exudyns_generic_ode2_force_function_allocates_two_vectors_per_evaluation():
+    """The minimal reproduction of docs/exudyn.md, reported upstream: one ``ObjectGenericODE2`` whose force
+    function returns zeros allocates 2 vectors per evaluation, 8 per RK44 step, whether the function is
+    symbolic or Python; the same object without a force function allocates none. Should Exudyn fix it,
+    this fails: then the drives allocate nothing per step (next test) and docs/exudyn.md's note can go."""
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+    from exudyn.itemInterface import ObjectGenericODE2
+
+    def build(kind):
+        def add(mbs):
+            nodes = [mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialVelocities=[1.0])) for _ in range(2)]
+            for n in nodes:
+                mbs.AddObject(ObjectRotationalMass1D(nodeNumber=n, inertia=1.0))
+
+            def force(mbs, t, itemNumber, q, q_t):
+                return [0.0 * t, 0.0 * t]
+            uf = 0 if kind == "none" else force
+            if kind == "symbolic":
+                uf = CreateSymbolicUserFunction(mbs, force, "forceUserFunction", itemTypeName="ObjectGenericODE2")
+            mbs.variables["keep"] = uf  # a symbolic function must outlive the solve
+            mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=np.zeros((2, 2)), forceUserFunction=uf))
+            return []
+        return add
+    assert np.allclose(_allocations_per_step(build("none"), 1e-3), 0.0, atol=0.02)
+    for kind in ("python", "symbolic"):
+        assert np.allclose(_allocations_per_step(build(kind), 1e-3), [0.0, 8.0, 0.0], atol=0.02), kind
+
+
+@pytest.mark.parametrize("n_drives", [2, 4])
+def test_drives_allocate_per_step_only_in_exudyns_two_force_functions_each(n_drives):
+    """Each drive has two objects with force functions (motor, contact): 16 vectors per step, Exudyn's
+    (test above); its axle halves, clutch, inertias and sensors allocate nothing."""
+    p = DriveParameters()
+    got = _allocations_per_step(lambda mbs: [add_drive(mbs, p) for _ in range(n_drives)])
+    assert np.allclose(got, [0.0, 16.0 * n_drives, 0.0], atol=0.02)
