@@ -340,6 +340,10 @@ def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True
     if not isinstance(params, DriveParameters):
         raise TypeError(f"params = {params!r:.80}: must be a DriveParameters (load_config, loads_config)")
     solver = solver or params.simulation.solver
+    if params.vehicle.external:
+        raise ConfigError("vehicle.external = true: the vehicle is a node of your own Exudyn system "
+                          "(add_drive(vehicle_node=)); the package's own runs have none. To run the drive here, "
+                          "give vehicle.mass > 0 [kg] and vehicle.external = false")
     sim = params.simulation
     h = sim.h
     n_steps, rows, nbytes, seconds, stream = check_size(params, solver, allow_large, stream_dir)

@@ -114,33 +114,37 @@ FOC = ['supply.kind="foc"', "supply.T_s=5e-4", 'initial.currents="steady-state"'
        "simulation.output_dt=5e-4"]
 
 
-def _foc_run(params, attach):
-    """A user's own script: the drive, the user's pre-step function attached by ``attach(mbs, fn)``, one
-    ``SolveDynamic`` with RK44 at the parameters' step; returns (time series, the user's call times)."""
+def _own_run(params, attach=None, vehicle_node=None):
+    """A user's own script: the drive, then ``attach(mbs, items, fn)`` (``fn`` a pre-step function of the
+    user's that records its calls), one ``SolveDynamic`` with RK44 at the parameters' step and output step;
+    returns (time series, the user's call times, the system, the drive)."""
     from models.exudyn_drive import timeseries_from_sensors
     from models.exudyn_solver import solver_settings
     SC, mbs = system()
-    items = add_drive(mbs, params)
+    node = vehicle_node(mbs) if vehicle_node is not None else None
+    items = add_drive(mbs, params, vehicle_node=node)
     calls = []
 
     def mine(mbs, t):
         calls.append(t)
         return True
-    attach(mbs, mine)
+    if attach is not None:
+        attach(mbs, items, mine)
     mbs.Assemble()
     s = params.simulation
     ss = solver_settings(items, "exudyn-rk4", s.output_dt)
     ss.timeIntegration.endTime = s.t_end
     ss.timeIntegration.numberOfSteps = int(round(s.t_end / s.h))
     mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
-    return timeseries_from_sensors(mbs, items)[0], calls
+    mbs.variables["SC"] = SC  # the container outlives the caller's use of mbs
+    return timeseries_from_sensors(mbs, items)[0], calls, mbs, items
 
 
 def test_foc_beside_the_users_pre_step_function_gives_the_references_torque():
     from models import loads_config, simulate
     from models.exudyn_drive import add_user_prestep
     p = loads_config("", FOC)
-    ts, calls = _foc_run(p, add_user_prestep)
+    ts, calls, _, _ = _own_run(p, lambda mbs, items, fn: add_user_prestep(mbs, fn))
     ref = simulate(p, "reference", progress=False).timeseries
     n_steps = int(round(p.simulation.t_end / p.simulation.h))
     assert len(calls) == n_steps and calls[0] == pytest.approx(p.simulation.h)  # Exudyn's t: the step's end
@@ -171,7 +175,7 @@ def test_a_pre_step_function_that_replaces_the_drives_is_reported_at_solve_time(
     from models.exudyn_drive import PreStepReplaced
     p = loads_config("", FOC)
     with pytest.raises(exu.ExudynError) as err:
-        _foc_run(p, lambda mbs, fn: mbs.SetPreStepUserFunction(fn))
+        _own_run(p, lambda mbs, items, fn: mbs.SetPreStepUserFunction(fn))
     cause = err.value.__cause__
     assert isinstance(cause, PreStepReplaced)
     assert "'mine'" in str(cause) and "add_user_prestep" in str(cause) and "0 Nm" in str(cause)
@@ -230,3 +234,25 @@ def test_drives_allocate_per_step_only_in_exudyns_two_force_functions_each(n_dri
     p = DriveParameters()
     got = _allocations_per_step(lambda mbs: [add_drive(mbs, p) for _ in range(n_drives)])
     assert np.allclose(got, [0.0, 16.0 * n_drives, 0.0], atol=0.02)
+
+
+# -- item 7: the smaller frictions ----------------------------------------------------------------------------
+@pytest.mark.parametrize("extra", [[], ["track.relaxation_length=0.005", 'track.adhesion="polach-dry"']],
+                         ids=["law", "relaxation"])
+def test_named_sensors_of_twist_axle_and_creep_torques_equal_the_reference(extra):
+    from models import loads_config, simulate
+    from models.exudyn_drive import add_torque_sensors, sensor_data
+    p = loads_config("", ['initial.currents="steady-state"', "simulation.t_end=0.2", "simulation.output_dt=5e-4"]
+                     + extra)
+    ts, _, mbs, items = _own_run(p, lambda mbs, items, fn: add_torque_sensors(mbs, items))
+    data = sensor_data(mbs, items)
+    ref = simulate(p, "reference", progress=False).timeseries
+    assert [mbs.GetSensor(items.sensors[k])["name"] for k in ("twist", "T_axle", "T_creep")] == \
+        ["axle1.twist", "axle1.T_axle", "axle1.T_creep"]
+    for key, cols in (("twist", ["twist"]), ("T_axle", ["T_axle_l", "T_axle_r"]),
+                      ("T_creep", ["T_creep_l", "T_creep_r"])):
+        got = data[key]
+        assert got.shape == (len(ref), 1 + len(cols)) and np.allclose(got[:, 0], ref["t"])
+        for j, col in enumerate(cols):
+            scale = np.max(np.abs(ref[col]))
+            assert scale > 0 and np.max(np.abs(got[:, 1 + j] - ref[col])) <= 1e-6 * scale, (key, col)

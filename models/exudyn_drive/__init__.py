@@ -70,11 +70,11 @@ from .controller import (CONTROLLERS_KEY, PRESTEP_KEY, DriveController, PreStepR
 from .items import DRIVES_KEY, GROUND_NAME, DriveItems, rail_ground
 from .linearization import OVT, drive_tractive_force, linearized_mechanics, reduction_matrix, settings_for
 from .motor import MOTOR_COORDINATES, MOTOR_FORMS
-from .sensors import sensor_data, sensor_states, timeseries_from_sensors
+from .sensors import add_torque_sensors, creep_torques_now, sensor_data, sensor_states, timeseries_from_sensors
 
 __all__ = ["add_drive", "DriveItems", "GEAR_FORMS", "MOTOR_FORMS", "CREEP_FUNCTIONS", "MOTOR_COORDINATES",
            "add_vehicle_mass", "symbolic_mu", "SYMBOLIC_MAX_COORDINATES",
            "DriveController", "run_controllers", "add_prestep", "add_user_prestep", "PreStepReplaced",
-           "sensor_data", "sensor_states", "timeseries_from_sensors",
+           "sensor_data", "sensor_states", "timeseries_from_sensors", "add_torque_sensors", "creep_torques_now",
            "linearized_mechanics", "settings_for", "reduction_matrix", "drive_tractive_force",
            "rail_ground", "GROUND_NAME", "DRIVES_KEY", "PRESTEP_KEY", "CONTROLLERS_KEY", "OVT", "esym"]

@@ -45,6 +45,10 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     every step (a pre-step function; N then enters the C++ contact as named symbolic reals).
     """
     _check_forms(gear, creep_function, motor)
+    if params.vehicle.external and vehicle_node is None:
+        raise ValueError("vehicle.external = true without add_drive(vehicle_node=): the drive's vehicle speed is to "
+                         "come from your vehicle node; pass it, or set vehicle.external = false (V the constant "
+                         "track.V)")
     name = _drive_name(mbs, name)
     vehicle = _coordinate_spec(mbs, vehicle_node, "vehicle_node", "translation") if vehicle_node is not None else None
     wheels = _wheel_specs(mbs, wheel_nodes) if wheel_nodes is not None else None

@@ -147,6 +147,10 @@ class Vehicle(_Section):
     resistance_a: float = param(0.0, "N", "running resistance, constant term (Davis; bearings, rolling)", ge=0)
     resistance_b: float = param(0.0, "N·s/m", "term proportional to V (flange and track losses)", ge=0)
     resistance_c: float = param(0.0, "N·s²/m²", "term proportional to V² (aerodynamic drag)", ge=0)
+    external: bool = param(False, "–", "true: the vehicle is the user's own Exudyn node (add_drive(vehicle_node=), "
+                           "docs/exudyn.md), which carries its mass: V is that node's speed, track.V its initial speed, "
+                           ">= 0 (a start from standstill) without vehicle.mass; the package's own runs refuse it (they "
+                           "have no such node)")
 
 
 @section

@@ -124,11 +124,12 @@ SECTION_RULES = {
 def _vehicle_speed(p):
     # the speed's bounds that depend on the vehicle mass (the others are track.V's and track.s0's own)
     t = p.track
-    moving = p.vehicle.mass > 0
+    moving = p.vehicle.mass > 0 or p.vehicle.external
     if t.V is not None and not (math.isfinite(t.V) and (t.V >= 0 if moving else t.V > 0)):
         raise ConfigError(f"track.V = {t.V!r}: the vehicle speed must be a finite number > 0 m/s"
                           + (" (>= 0 with a vehicle mass: a start from standstill)" if moving else
-                             "; a start from standstill needs a vehicle mass (vehicle.mass > 0)"))
+                             "; a start from standstill needs a vehicle mass (vehicle.mass > 0), or, in your own "
+                             "Exudyn system whose vehicle node carries the mass, vehicle.external = true"))
     if t.V is None or moving:
         return
     if t.V < t.creep_speed_min:
