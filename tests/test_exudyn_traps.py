@@ -256,3 +256,57 @@ def test_named_sensors_of_twist_axle_and_creep_torques_equal_the_reference(extra
         for j, col in enumerate(cols):
             scale = np.max(np.abs(ref[col]))
             assert scale > 0 and np.max(np.abs(got[:, 1 + j] - ref[col])) <= 1e-6 * scale, (key, col)
+
+
+def _vehicle_of(mass, V0=0.0):
+    from exudyn.itemInterface import ObjectMass1D
+
+    def make(mbs):
+        node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialVelocities=[V0], name="car"))
+        mbs.AddObject(ObjectMass1D(nodeNumber=node, mass=mass, name="car"))
+        return node
+    return make
+
+
+def test_a_standstill_start_on_the_users_vehicle_node_equals_the_reference_with_that_mass():
+    """vehicle.external = true: track.V = 0 without vehicle.mass; the user's 20 t node (no resistance) gives
+    what the reference gives with vehicle.mass = 20 t."""
+    from models import loads_config, simulate
+    start = ['supply.kind="foc"', "supply.T_s=5e-4", "track.V=0", 'initial.state="rolling"', "control.T_demand=2000",
+             "simulation.t_end=0.2", "simulation.output_dt=5e-4"]
+    p = loads_config("", start + ["vehicle.external=true"])
+    assert p.V == 0.0 and p.vehicle.mass == 0.0
+    ts, _, _, _ = _own_run(p, vehicle_node=_vehicle_of(2e4))
+    ref = simulate(loads_config("", start + ["vehicle.mass=2e4"]), "reference", progress=False).timeseries
+    assert ref["V"][-1] > 0.1  # it moves off
+    for col in ("V", "x_vehicle", "T_motor", "omega_wheel_l"):
+        scale = np.max(np.abs(ref[col]))
+        assert np.max(np.abs(ts[col] - ref[col])) <= 1e-6 * scale, col
+
+
+def test_standstill_without_a_vehicle_node_and_external_in_the_packages_runs_are_refused():
+    from models import ConfigError, loads_config, simulate
+    with pytest.raises(ConfigError, match="vehicle.external = true"):
+        loads_config("", ["track.V=0"])  # no mass, not external: the message names the remedy
+    p = loads_config("", ["track.V=0", 'initial.state="rolling"', "vehicle.external=true"])
+    SC, mbs = system()
+    with pytest.raises(ValueError, match="vehicle.external = true without add_drive\\(vehicle_node=\\)"):
+        add_drive(mbs, p)
+    assert mbs.systemData.NumberOfNodes() == 0  # refused before anything was added
+    with pytest.raises(ConfigError, match="vehicle.external = true: the vehicle is a node of your own"):
+        simulate(p, "reference", progress=False)
+
+
+def test_a_vehicle_coordinate_given_as_a_wheel_is_refused():
+    from models import loads_config
+    p = loads_config("", [])
+    SC, mbs = system()
+    car = _vehicle_of(2e4, p.V)(mbs)
+    wheel = mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
+    mbs.AddObject(ObjectRotationalMass1D(nodeNumber=wheel, inertia=50.0))
+    n_objects = mbs.systemData.NumberOfObjects()
+    with pytest.raises(ValueError, match=r"wheel_nodes\[1\].*vehicle's position \(vehicle_node\), a translation"):
+        add_drive(mbs, p, vehicle_node=car, wheel_nodes=(wheel, car))
+    with pytest.raises(ValueError, match=r"wheel_nodes\[1\].*translational mass 'car' \(ObjectMass1D of 20000 kg\)"):
+        add_drive(mbs, p, wheel_nodes=(wheel, car))  # the vehicle node not given as such: its mass tells
+    assert mbs.systemData.NumberOfObjects() == n_objects

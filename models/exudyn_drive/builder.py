@@ -51,7 +51,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
                          "track.V)")
     name = _drive_name(mbs, name)
     vehicle = _coordinate_spec(mbs, vehicle_node, "vehicle_node", "translation") if vehicle_node is not None else None
-    wheels = _wheel_specs(mbs, wheel_nodes) if wheel_nodes is not None else None
+    wheels = _wheel_specs(mbs, wheel_nodes, vehicle) if wheel_nodes is not None else None
     N_spec = _normal_force_spec(normal_force)
     y0 = initial_state(params)  # φ1..φ4, φ̇1..φ̇4, currents
     items = DriveItems(gear=gear, vehicle_node=vehicle[0] if vehicle else None, motor=motor, params=params,

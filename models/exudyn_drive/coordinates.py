@@ -73,8 +73,9 @@ def _coordinate_spec(mbs, spec, what, kind):
     return exu.NodeIndex(int(node)), coord, n
 
 
-def _wheel_specs(mbs, wheel_nodes):
-    """((node_l, coord_l, n_l), (node_r, coord_r, n_r)) of ``add_drive(wheel_nodes=)``."""
+def _wheel_specs(mbs, wheel_nodes, vehicle=None):
+    """((node_l, coord_l, n_l), (node_r, coord_r, n_r)) of ``add_drive(wheel_nodes=)``; refuses a wheel that
+    is the vehicle's coordinate (``vehicle``, from ``vehicle_node``) or a translation (:func:`_refuse_translation`)."""
     w = tuple(wheel_nodes) if isinstance(wheel_nodes, (tuple, list)) else None
     if w is None or len(w) not in (2, 3):
         raise ValueError(f"wheel_nodes = {wheel_nodes!r}: allowed: (node_l, node_r), (node_l, node_r, coordinate), "
@@ -85,7 +86,27 @@ def _wheel_specs(mbs, wheel_nodes):
     if (int(specs[0][0]), specs[0][1]) == (int(specs[1][0]), specs[1][1]):
         raise ValueError(f"wheel_nodes = {wheel_nodes!r}: both wheels are the same coordinate; the axle halves need "
                          f"two wheel coordinates")
+    for j, (node, coord, _) in enumerate(specs):
+        if vehicle is not None and (int(node), coord) == (int(vehicle[0]), vehicle[1]):
+            raise ValueError(f"wheel_nodes[{j}] = {w[j]!r}: coordinate {coord} of node {int(node)} is the vehicle's "
+                             f"position (vehicle_node), a translation [m]; a wheel coordinate is the wheel's rotation "
+                             f"angle [rad]: give the wheel's own node")
+        _refuse_translation(mbs, node, coord, f"wheel_nodes[{j}] = {w[j]!r}")
     return specs
+
+
+def _refuse_translation(mbs, node, coord, what):
+    """Refuse a one-coordinate node that carries a translational mass (``ObjectMass1D``, e.g. a vehicle of
+    ``add_vehicle_mass``) as a wheel: its coordinate is a position [m], not an angle [rad]."""
+    if str(mbs.GetNode(node).get("nodeType", "")) != "1D":
+        return  # the other node types' rotation coordinates are checked by _coordinate_spec
+    for i in range(mbs.systemData.NumberOfObjects()):
+        obj = mbs.GetObject(i)
+        if str(obj.get("objectType")) == "Mass1D" and int(obj.get("nodeNumber", -1)) == int(node):
+            raise ValueError(f"{what}: node {int(node)} carries the translational mass {obj.get('name') or i!r} "
+                             f"(ObjectMass1D of {obj.get('mass', 0.0):g} kg): its coordinate is a position "
+                             f"[m], not a wheel's rotation angle [rad]; give a node with an ObjectRotationalMass1D "
+                             f"(or a rigid body's rotation coordinate)")
 
 
 def _initial_velocity(mbs, node, coord):
