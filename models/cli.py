@@ -36,7 +36,7 @@ def cmd_simulate(args) -> int:
         print(f"error: {exc}\npartial results written to {out_dir}/", file=sys.stderr)
         return 1
     write_run(out_dir, result)
-    written = "timeseries.csv, config.toml, summary.json"
+    written = "timeseries.csv, config.toml, summary.json" + (", exudyn.log" if result.solver_log is not None else "")
     if not args.no_plot and "timeseries_file" not in result.extra and not result.timeseries.drive_names:
         from .analysis.figures import overview  # a streamed run's series is not in memory
         overview(result.timeseries, out_dir / "overview.png", f"{Path(args.config).name}: {result.solver}", params)

@@ -2,10 +2,15 @@
 ``exudyn-implicit`` (trapezoidal rule on the true gear constraint). Each builds a system with
 ``models.exudyn_drive.add_drive``, assembles it and solves it in pieces, with the same result type as the
 reference model. The piecewise solve with its divergence check (:func:`solve_in_pieces`) is the vehicle's
-too (``models.vehicle.simulate_vehicle``)."""
+too (``models.vehicle.simulate_vehicle``). Exudyn's console output during these runs (its warnings, such as
+the per-step allocations of docs/exudyn.md, and its failure messages) goes to the result's ``solver_log``, which
+``models.output.write_run`` writes as ``exudyn.log`` next to the results (:func:`exudyn_console`)."""
 from __future__ import annotations
 
+import os
+import tempfile
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,7 +52,7 @@ def solver_settings(items, solver, write_period):
 
 def solve_piece(mbs, ss, solver_type, step0, n, h):
     """Solve steps ``step0 … step0 + n`` of size ``h``, carrying the state over (``updateInitialValues``);
-    None, or why the solver stopped."""
+    None, or why the solver stopped, in the package's words (Exudyn's own are in the run's ``exudyn.log``)."""
     ti = ss.timeIntegration
     ti.startTime = step0 * h
     ti.endTime = (step0 + n) * h
@@ -58,9 +63,39 @@ def solve_piece(mbs, ss, solver_type, step0, n, h):
             return "the solver reported failure (Newton did not converge)"
     except exu.ExudynError as exc:
         cause = exc.__cause__
-        return (f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
-                if isinstance(cause, MotorStateDiverged) else f"{type(exc).__name__}: {exc}")
+        if isinstance(cause, MotorStateDiverged):
+            return f"{cause.name} = {cause.value!r} left the physical range at t = {cause.t:.6g} s"
+        first = (str(cause) if cause is not None else str(exc)).strip().splitlines()
+        why = first[0] if first else type(exc).__name__
+        implicit = solver_type != exu.DynamicSolverType.RK44
+        if isinstance(exc, exu.SolverError) and cause is None:
+            why = "Newton did not converge" if implicit else "the step could not be completed"
+        return (f"Exudyn's {'implicit' if implicit else 'RK44'} solver stopped near t = {mbs.systemData.GetTime():.6g} "
+                f"s: {why} (Exudyn's own messages: the run's solver_log, exudyn.log beside the results)")
     return None
+
+
+@contextmanager
+def exudyn_console(log):
+    """During the block, Exudyn's console output (``exudyn.Print``: the solver's warnings and failure messages,
+    errors in user functions) goes to a temporary file instead of the terminal; at the end its text is
+    appended to the list ``log``. Exudyn's own switches (``exudyn.config.printToConsole``,
+    ``exudyn.SetWriteToFile``, ``exudyn.config.outputDirectory``) are restored after."""
+    fd, path = tempfile.mkstemp(prefix="exudyn-", suffix=".log")
+    os.close(fd)
+    cfg = exu.config
+    console, out_dir = cfg.printToConsole, cfg.outputDirectory
+    cfg.outputDirectory = ""  # Exudyn refuses an absolute log path under an output directory
+    cfg.printToConsole = False
+    exu.SetWriteToFile(path, True, flagAppend=False, flagFlushAlways=True)
+    try:
+        yield log
+    finally:
+        exu.SetWriteToFile("", False)
+        cfg.printToConsole, cfg.outputDirectory = console, out_dir
+        with open(path, encoding="utf-8", errors="replace") as f:
+            log.append(f.read())
+        os.unlink(path)
 
 
 @dataclass
@@ -71,6 +106,7 @@ class PiecewiseRun:
     data: list
     failure: str | None
     wall_time: float
+    console: str = ""  # Exudyn's console output during the solve (exudyn_console)
 
 
 def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, named=False) -> PiecewiseRun:
@@ -78,17 +114,19 @@ def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, name
     carried over by ``updateInitialValues``; RK4 is a one-step method, so the result is the same), with
     sensors every ``stride`` steps. Between the pieces: ``progress.update`` and the divergence check of
     every drive in ``drives`` (the explicit solver does not stop on NaN). ``named``: a failure names its
-    drive (``axle2: ...``)."""
+    drive (``axle2: ...``). Exudyn's console output goes to ``PiecewiseRun.console`` (:func:`exudyn_console`)."""
     ss = solver_settings(drives, solver, stride * h)
     solver_type = SOLVER_FORMS[solver][1]
     chunk = max(stride, (int(round(CHUNK_SECONDS / h)) // stride) * stride)
     pieces = []
     failure = None
     done = 0
+    console = []
     t0 = time.perf_counter()
     while done < n_steps and failure is None:
         n = min(chunk, n_steps - done)
-        failure = solve_piece(mbs, ss, solver_type, done, n, h)
+        with exudyn_console(console):
+            failure = solve_piece(mbs, ss, solver_type, done, n, h)
         data = [sensor_data(mbs, d) for d in drives]
         if pieces:  # each piece starts with the previous one's last row
             data = [{k: v[1:] for k, v in d.items()} for d in data]
@@ -107,7 +145,7 @@ def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, name
     wall = time.perf_counter() - t0
     merged = [{key: np.concatenate([pc[k][key] for pc in pieces if len(pc[k][key])], axis=0) for key in pieces[0][k]}
               for k in range(len(drives))]
-    return PiecewiseRun(merged, failure, wall)
+    return PiecewiseRun(merged, failure, wall, "".join(console))
 
 
 def implicit_jump_hint(params, ts):
@@ -141,7 +179,7 @@ def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symboli
     run = solve_in_pieces(mbs, [items], solver, n_steps, stride, params.simulation.h, progress=bar)
     bar.close()
     ts, E_el = timeseries_from_sensors(mbs, items, params, run.data[0])
-    result = SimulationResult(params, ts, solver, n_steps, run.wall_time, E_el)
+    result = SimulationResult(params, ts, solver, n_steps, run.wall_time, E_el, solver_log=run.console)
     if run.failure is None:
         return result
     result.keep_physical_rows(lambda k, row: float(run.data[k]["motor"][row, 5]))

@@ -32,7 +32,8 @@ def atomic_write(path: Path, text: str) -> None:
 
 def write_run(out_dir: Path, result) -> None:
     """Write ``timeseries.csv``, ``config.toml`` (the resolved parameters, ``to_toml``) and ``summary.json`` of
-    ``result`` (one drive's or a vehicle's) into ``out_dir``."""
+    ``result`` (one drive's or a vehicle's) into ``out_dir``; of an Exudyn run also ``exudyn.log``, Exudyn's
+    console output during the run (``result.solver_log``)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     streamed = result.extra.get("timeseries_file")
@@ -41,6 +42,10 @@ def write_run(out_dir: Path, result) -> None:
     (out_dir / "config.toml").write_text(result.params.to_toml(), encoding="utf-8")
     summary = json_safe(result.summary())
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    if result.solver_log is not None:
+        head = (f"# Exudyn's console output during the {result.solver} run ({result.status})"
+                + ("" if result.solver_log.strip() else ": Exudyn printed nothing") + "\n")
+        (out_dir / "exudyn.log").write_text(head + result.solver_log, encoding="utf-8")
 
 
 #: Virtual file systems: a folder there is never a place for results.

@@ -60,6 +60,7 @@ class SimulationResult:
     message: str = ""
     extra: dict = field(default_factory=dict)
     E_el_drives: tuple = ()  # a vehicle's: each drive's ∫ p_el dt [J], in timeseries.drive_names order
+    solver_log: str | None = None  # an Exudyn run's console output (exudyn.log next to the results); None: not one
 
     def summary(self) -> dict:
         """Summary figures; ``P_el_kW`` is Eq. (7)'s mean power, ``E_el_kWs`` its integral. A vehicle's has

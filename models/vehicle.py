@@ -625,7 +625,7 @@ def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=F
     bar.close()
     ts, energies = vehicle_timeseries(mbs, items, run.data)
     result = SimulationResult(vehicle, ts, solver, n_steps, run.wall_time, sum(energies),
-                              E_el_drives=tuple(energies))
+                              E_el_drives=tuple(energies), solver_log=run.console)
     if run.failure is None:
         return result
     hint = (" (with exudyn-implicit use track.creep_regularization > 0 or a Polach law: Newton cannot pass the "

@@ -310,3 +310,25 @@ def test_a_vehicle_coordinate_given_as_a_wheel_is_refused():
     with pytest.raises(ValueError, match=r"wheel_nodes\[1\].*translational mass 'car' \(ObjectMass1D of 20000 kg\)"):
         add_drive(mbs, p, wheel_nodes=(wheel, car))  # the vehicle node not given as such: its mass tells
     assert mbs.systemData.NumberOfObjects() == n_objects
+
+
+def test_the_packages_runs_send_exudyns_console_to_the_log_and_say_a_failure_in_their_words(tmp_path, capfd):
+    """A 2-drive vehicle run: Exudyn's allocation warning (docs/exudyn.md) lands in exudyn.log, not on the
+    terminal; an implicit run that Newton cannot pass says so in the package's words, Exudyn's failure
+    banner in its log."""
+    from models import SimulationDiverged, simulate
+    from models.output import write_run
+    v = vehicle_from_dict(tomllib.loads(BOBO.replace('"Bo\'Bo\'"', "[2]").split("[[axle]]")[0]
+                                        + "[simulation]\nt_end = 0.5\n"))
+    result = simulate(v, "exudyn-rk4", progress=False)
+    write_run(tmp_path / "ok", result)
+    log = (tmp_path / "ok" / "exudyn.log").read_text()
+    assert "memory allocations" in log and "memory allocations" not in capfd.readouterr().out
+    with pytest.raises(SimulationDiverged) as info:
+        simulate(DriveParameters().replace(simulation=dict(t_end=0.05)), "exudyn-implicit", progress=False)
+    assert "Exudyn's implicit solver stopped near t = 0.015" in str(info.value)
+    assert "Newton did not converge" in str(info.value) and "exudyn.log" in str(info.value)
+    assert "DYNAMIC SOLVER FAILED" in info.value.result.solver_log
+    assert "DYNAMIC SOLVER FAILED" not in capfd.readouterr().out
+    write_run(tmp_path / "failed", info.value.result)
+    assert "(diverged)" in (tmp_path / "failed" / "exudyn.log").read_text().splitlines()[0]
