@@ -200,8 +200,8 @@ def _allocations_per_step(build, h=1e-4):
 
 
 def test_exudyns_generic_ode2_force_function_allocates_two_vectors_per_evaluation():
-    """The minimal reproduction of docs/exudyn.md, reported upstream: one ``ObjectGenericODE2`` whose force
-    function returns zeros allocates 2 vectors per evaluation, 8 per RK44 step, whether the function is
+    """The minimal reproduction of docs/exudyn.md (for the upstream report): one ``ObjectGenericODE2`` whose
+    force function returns zeros allocates 2 vectors per evaluation, 8 per RK44 step, whether the function is
     symbolic or Python; the same object without a force function allocates none. Should Exudyn fix it,
     this fails: then the drives allocate nothing per step (next test) and docs/exudyn.md's note can go."""
     from exudyn.advancedUtilities import CreateSymbolicUserFunction

@@ -22,9 +22,10 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
     from the gear to each wheel. Exudyn's implicit solvers handle this; its explicit ones refuse a
     two-node coordinate constraint.
   * ``gear="reduced"``: the gear's inertia χ²·I_g sits on the pinion node (a second
-    ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an
-    ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``. This is the form for
-    explicit solvers (RK44).
+    ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an ``ObjectGenericODE2`` over the
+    pinion and wheel nodes with the constant stiffness and damping matrices of a spring on
+    ``q_wheel − χ·q_pinion`` (exact in Exudyn's own linearization with its default settings, docs/exudyn.md).
+    This is the form for explicit solvers (RK44).
 
 - the motor, Eqs. (5)–(7), in one of two forms (same equations, same results) [``motor``]:
 
@@ -40,7 +41,8 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
   and vehicle nodes) whose force function is the adhesion law (symbolic by default, or Python)
   [``contact``, which also holds ``add_vehicle_mass``, a vehicle of translational mass];
 - with ``supply.kind = "foc"`` the inverter and its control as a sampled-data ``DriveController`` run by the
-  system's pre-step function [``controller``];
+  system's pre-step function, beside the user's own (``add_user_prestep``; a replaced pre-step function is
+  reported at solve time, ``PreStepReplaced``) [``controller``];
 - Exudyn sensors for the states; ``timeseries_from_sensors`` gives the project's time series [``sensors``].
 
 The other rooms: ``items`` (``DriveItems``, the drives' names, the shared rail ground), ``coordinates``
