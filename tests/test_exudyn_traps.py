@@ -170,6 +170,30 @@ def test_a_pre_step_function_set_before_the_drive_is_kept_and_said():
     assert len(calls) == 200 and items.controller.version == 40  # T_s = 5e-4: 40 samples in 20 ms
 
 
+def test_a_kept_pre_step_function_that_calls_run_controllers_itself_runs_them_once_per_step():
+    """The former remedy (call run_controllers from your own function), set before add_drive: no recursion,
+    one sample per T_s."""
+    from models import loads_config
+    from models.checks import DriveWarning
+    from models.exudyn_drive import run_controllers
+    p = loads_config("", FOC[:-2] + ["simulation.t_end=0.02", "simulation.output_dt=5e-4"])
+    SC, mbs = system()
+    calls = []
+
+    def mine(mbs, t):
+        calls.append(t)
+        return run_controllers(mbs, t)
+    mbs.SetPreStepUserFunction(mine)
+    with pytest.warns(DriveWarning):
+        items = add_drive(mbs, p)
+    mbs.Assemble()
+    ss = exu.SimulationSettings()
+    ss.timeIntegration.endTime, ss.timeIntegration.numberOfSteps = 0.02, 200
+    ss.solution.file.write = False
+    mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
+    assert len(calls) == 200 and items.controller.version == 40
+
+
 def test_a_pre_step_function_that_replaces_the_drives_is_reported_at_solve_time():
     from models import loads_config
     from models.exudyn_drive import PreStepReplaced

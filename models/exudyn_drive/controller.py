@@ -69,7 +69,11 @@ def run_controllers(mbs, t):
     :func:`add_drive` as the system's pre-step user function; a script with a pre-step function of its own
     passes it to :func:`add_user_prestep` (or calls this from it). Exudyn calls a pre-step function with ``t``
     the *end* of the coming step and the state at its start: the step starts at ``t − h``, h the solver's
-    current step size. Records ``t`` for the watch (:func:`_watch_prestep`)."""
+    current step size. Records ``t`` for the watch (:func:`_watch_prestep`). A call from inside one of the
+    user's functions (one that calls ``run_controllers`` itself, kept by :func:`install_prestep`) returns at
+    once: each step runs the controllers once."""
+    if mbs.variables.get(HEARTBEAT_KEY) == t:
+        return True
     mbs.variables[HEARTBEAT_KEY] = t
     solver = mbs.sys.get("dynamicSolver")
     h = solver.it.currentStepSize if solver is not None else 0.0
