@@ -90,6 +90,23 @@ def test_plain_exudyn_eigenvalues_of_a_vehicle_of_four_differing_drives_equal_th
     assert np.allclose(_nonzero(freqs), ref, rtol=1e-6)
 
 
+def test_the_reduced_forms_axle_halves_keep_the_former_time_series_bit_for_bit(monkeypatch):
+    """The user function only moves Exudyn's Jacobian off its analytic form: against the former connector (no
+    user function, built here) a self-excited run is identical to the last bit, so the paper's outputs are."""
+    import models.exudyn_drive.builder as builder
+    from models import exudyn_solver
+
+    def former(mbs, items, side, k, c, chi):
+        m = items.markers
+        return ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], m["wheel_" + side]],
+                                                        stiffness=k, damping=c, factor0=chi, factor1=1.0)
+    p = ASYMMETRIC.replace(simulation=dict(t_end=0.3), initial=dict(currents="steady-state"))
+    today = exudyn_solver.simulate(p, "exudyn-rk4", progress=False).timeseries.data
+    monkeypatch.setattr(builder, "_reduced_axle_half", former)
+    before = exudyn_solver.simulate(p, "exudyn-rk4", progress=False).timeseries.data
+    assert today.shape == before.shape and np.array_equal(today, before, equal_nan=True)
+
+
 def test_exudyns_ext_connector_jacobian_still_ignores_its_factors():
     """The minimal reproduction of docs/exudyn.md: two unit inertias, an Ext spring k on q1 − χ·q0. Exact
     stiffness k·[[χ², −χ], [−χ, 1]]; Exudyn 1.13.6's analytic Jacobian gives k·[[1, −1], [−1, 1]] as if

@@ -5,9 +5,10 @@ mesh here, the motor (``motor.py``), the wheel–rail contact (``contact.py``), 
 from __future__ import annotations
 
 import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSystem, ... to MainSystem)
-import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinate,
-                                  ObjectConnectorCoordinateSpringDamper, ObjectGenericODE2, ObjectRotationalMass1D)
+                                  ObjectConnectorCoordinateSpringDamper, ObjectConnectorCoordinateSpringDamperExt,
+                                  ObjectRotationalMass1D)
 
 from ..initial import initial_state
 from .contact import CREEP_FUNCTIONS, _add_contact
@@ -150,26 +151,22 @@ def _add_couplings(mbs, d, items):
         items.objects["gear_mesh"] = None
 
 
-
 def _reduced_axle_half(mbs, items, side, k, c, chi):
-    """An axle half of the reduced form: torque k·Δ + c·Δ̇ on Δ = q_wheel − χ·q_pinion, acting on the pinion
-    with χ and on the wheel with −1 — the potential ½·k·Δ², i.e. the constant stiffness matrix
-    k·[[χ², −χ], [−χ, 1]] on (q_pinion, q_wheel) (and c the same on the speeds). An ``ObjectGenericODE2``
-    over the pinion and wheel nodes with these constant matrices and no force function, so that Exudyn's
-    own linearization of it is exact with its default settings (that of
-    ``ObjectConnectorCoordinateSpringDamperExt``, the same force, ignores its factors in Exudyn 1.13.6,
-    docs/exudyn.md). Its Jacobian function adds nothing: with one, Exudyn adds the constant matrices
-    themselves to the Jacobian (without one it differentiates them numerically, to about 1e-9); the explicit
-    solvers never call it, and the item allocates nothing per step. Over a user's wheel node of several
-    coordinates the matrices span all of them, the entries only on the wheel's angle."""
-    n_pinion, n_wheel = items.nodes["pinion"], items.nodes["wheel_" + side]
-    size = 1 + len(mbs.GetNode(n_wheel)["referenceCoordinates"])
-    j = 1 + items.wheel_coordinates["wheel_" + side]
-    shape = np.zeros((size, size))
-    shape[0, 0], shape[0, j], shape[j, 0], shape[j, j] = chi * chi, -chi, -chi, 1.0
-    zero = np.zeros((size, size))
-
-    def jacobian(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
-        return zero  # beyond fODE2·K + fODE2_t·D, which Exudyn adds itself
-    return ObjectGenericODE2(nodeNumbers=[n_pinion, n_wheel], massMatrix=zero, stiffnessMatrix=k * shape,
-                             dampingMatrix=c * shape, jacobianUserFunction=jacobian, name=items.name + ".axle_" + side)
+    """An axle half of the reduced form: the torque k·Δ + c·Δ̇ on Δ = q_wheel − χ·q_pinion, an
+    ``ObjectConnectorCoordinateSpringDamperExt`` with ``factor0 = χ`` whose force is a symbolic user function
+    (evaluated in C++) of exactly the connector's own arithmetic, stiffness·Δ + damping·Δ̇. Exudyn 1.13.6's
+    analytic Jacobian of this connector ignores its factors (docs/exudyn.md: a plain
+    ``ComputeLinearizedSystem()`` was wrong by up to 1.35e8); with a user function Exudyn differentiates it
+    numerically instead, with its default settings, to about 1e-9 of the hand-built matrices. The time series
+    stay those of the connector without the function bit for bit, and it allocates nothing per step."""
+    def axle_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset, velocityOffset,
+                    dynamicFrictionForce, staticFrictionOffsetForce, exponentialDecayStatic, viscousFrictionFactor,
+                    frictionProportionalZone):
+        return stiffness * displacement + damping * velocity
+    uf = CreateSymbolicUserFunction(mbs, axle_torque, "springForceUserFunction",
+                                    itemTypeName="ObjectConnectorCoordinateSpringDamperExt")
+    items.symbolic.append(uf)
+    m = items.markers
+    return ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], m["wheel_" + side]], stiffness=k,
+                                                    damping=c, factor0=chi, factor1=1.0, springForceUserFunction=uf,
+                                                    name=items.name + ".axle_" + side)
