@@ -75,7 +75,7 @@ def main():
     ap.add_argument("--t-end", type=float, default=2.0)
     args = ap.parse_args()
     cases = {n: vehicle(a, args.t_end, False) for n, a in CASES.items()}
-    run(vehicle([1], 0.01, False), "new", 0.01)  # warm up
+    run(vehicle([1], 0.01, False), "today", 0.01)  # warm up
     times = {(n, f): [] for n in cases for f in FORMS}
     for _ in range(args.repeat):
         for n, v in cases.items():

@@ -22,9 +22,9 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
     from the gear to each wheel. Exudyn's implicit solvers handle this; its explicit ones refuse a
     two-node coordinate constraint.
   * ``gear="reduced"``: the gear's inertia χ²·I_g sits on the pinion node (a second
-    ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an ``ObjectGenericODE2`` over the
-    pinion and wheel nodes with the constant stiffness and damping matrices of a spring on
-    ``q_wheel − χ·q_pinion`` (exact in Exudyn's own linearization with its default settings, docs/exudyn.md).
+    ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an
+    ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``, its force a symbolic
+    user function (so that Exudyn's own linearization is right with its default settings, docs/exudyn.md).
     This is the form for explicit solvers (RK44).
 
 - the motor, Eqs. (5)–(7), in one of two forms (same equations, same results) [``motor``]:

@@ -29,11 +29,12 @@ def reduction_matrix(mbs, items, chi, size):
 
 
 def settings_for(items):
-    """Simulation settings for Exudyn's own linearization of these drives: Exudyn's defaults. Every gear form
-    is linearized exactly with them (the reduced form's axle halves are constant-matrix ``ObjectGenericODE2``
-    items, whose Jacobian Exudyn computes exactly; docs/exudyn.md), so a plain ``ComputeLinearizedSystem()``
-    or ``ComputeODE2Eigenvalues()`` is right too. ``items``: a ``DriveItems``, a list of them, or
-    ``VehicleItems`` (kept so that every caller states which drives it linearizes)."""
+    """Simulation settings for Exudyn's own linearization of these drives: Exudyn's defaults. Both gear forms
+    are linearized right with them (the reduced form's axle halves have a symbolic force function, so Exudyn
+    differentiates them numerically, to about 1e-9, instead of with its analytic Jacobian of the Ext
+    connector, which ignores the factors; docs/exudyn.md), so a plain ``ComputeLinearizedSystem()`` or
+    ``ComputeODE2Eigenvalues()`` is right too. ``items``: a ``DriveItems``, a list of them, or ``VehicleItems``
+    (kept so that existing callers go on working)."""
     return exu.SimulationSettings()
 
 
