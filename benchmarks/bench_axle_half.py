@@ -89,6 +89,11 @@ def main():
         med = {f: statistics.median(times[n, f]) for f in FORMS}
         print(f"{n:6d} " + " ".join(f"{med[f]:20.4f}" for f in FORMS)
               + " " + " ".join(f"{med[f] / med['former']:20.3f}" for f in FORMS if f != "former"))
+    print("the same, fastest round of each (less disturbed by the machine's other jobs):")
+    for n in cases:
+        best = {f: min(times[n, f]) for f in FORMS}
+        print(f"{n:6d} " + " ".join(f"{best[f]:20.4f}" for f in FORMS)
+              + " " + " ".join(f"{best[f] / best['former']:20.3f}" for f in FORMS if f != "former"))
 
 
 if __name__ == "__main__":
