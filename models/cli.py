@@ -39,7 +39,7 @@ def cmd_simulate(args) -> int:
         print(f"error: {exc}\npartial results written to {out_dir}/", file=sys.stderr)
         return 1
     write_run(out_dir, result)
-    written = "timeseries.csv, config.toml, summary.json"
+    written = "timeseries.csv, config.toml, summary.json" + (", exudyn.log" if result.solver_log is not None else "")
     if not args.no_plot and "timeseries_file" not in result.extra:
         from .analysis.figures import draw_run, run_title  # a streamed run's series is not in memory
         written += "".join(", " + name for name in draw_run(

@@ -23,8 +23,9 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
     two-node coordinate constraint.
   * ``gear="reduced"``: the gear's inertia χ²·I_g sits on the pinion node (a second
     ``ObjectRotationalMass1D`` named ``gear``), and each axle half is an
-    ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``. This is the form for
-    explicit solvers (RK44).
+    ``ObjectConnectorCoordinateSpringDamperExt`` acting on ``q_wheel − χ·q_pinion``, its force a symbolic
+    user function (so that Exudyn's own linearization is right with its default settings, docs/exudyn.md).
+    This is the form for explicit solvers (RK44).
 
 - the motor, Eqs. (5)–(7), in one of two forms (same equations, same results) [``motor``]:
 
@@ -40,7 +41,8 @@ The drive reads like the diagram of Fig. 1 (the room that builds each part in br
   and vehicle nodes) whose force function is the adhesion law (symbolic by default, or Python)
   [``contact``, which also holds ``add_vehicle_mass``, a vehicle of translational mass];
 - with ``supply.kind = "foc"`` the inverter and its control as a sampled-data ``DriveController`` run by the
-  system's pre-step function [``controller``];
+  system's pre-step function, beside the user's own (``add_user_prestep``; a replaced pre-step function is
+  reported at solve time, ``PreStepReplaced``) [``controller``];
 - Exudyn sensors for the states; ``timeseries_from_sensors`` gives the project's time series [``sensors``].
 
 The other rooms: ``items`` (``DriveItems``, the drives' names, the shared rail ground), ``coordinates``
@@ -68,17 +70,18 @@ against the reference model (1e-6) would catch any inconsistency.
 """
 from .builder import GEAR_FORMS, add_drive
 from .contact import CREEP_FUNCTIONS, SYMBOLIC_MAX_COORDINATES, add_vehicle_mass, esym, symbolic_mu
-from .controller import CONTROLLERS_KEY, PRESTEP_KEY, DriveController, add_prestep, run_controllers
+from .controller import (CONTROLLERS_KEY, PRESTEP_KEY, DriveController, PreStepReplaced, add_prestep, add_user_prestep,
+                         run_controllers)
 from .items import DRIVES_KEY, GROUND_NAME, DriveItems, rail_ground
 from .linearization import OVT, drive_tractive_force, linearized_mechanics, reduction_matrix, settings_for
 from .motor import MOTOR_COORDINATES, MOTOR_FORMS
-from .sensors import sensor_data, sensor_states, timeseries_from_sensors
+from .sensors import add_torque_sensors, creep_torques_now, sensor_data, sensor_states, timeseries_from_sensors
 from .system_modes import SystemLinearization, SystemMode, linearize
 
 __all__ = ["add_drive", "DriveItems", "GEAR_FORMS", "MOTOR_FORMS", "CREEP_FUNCTIONS", "MOTOR_COORDINATES",
            "add_vehicle_mass", "symbolic_mu", "SYMBOLIC_MAX_COORDINATES",
-           "DriveController", "run_controllers", "add_prestep",
-           "sensor_data", "sensor_states", "timeseries_from_sensors",
+           "DriveController", "run_controllers", "add_prestep", "add_user_prestep", "PreStepReplaced",
+           "sensor_data", "sensor_states", "timeseries_from_sensors", "add_torque_sensors", "creep_torques_now",
            "linearized_mechanics", "settings_for", "reduction_matrix", "drive_tractive_force",
            "linearize", "SystemLinearization", "SystemMode",
            "rail_ground", "GROUND_NAME", "DRIVES_KEY", "PRESTEP_KEY", "CONTROLLERS_KEY", "OVT", "esym"]

@@ -5,6 +5,7 @@ mesh here, the motor (``motor.py``), the wheel–rail contact (``contact.py``), 
 from __future__ import annotations
 
 import exudyn.solver  # noqa: F401  (attaches SolveDynamic, ComputeLinearizedSystem, ... to MainSystem)
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinate,
                                   ObjectConnectorCoordinateSpringDamper, ObjectConnectorCoordinateSpringDamperExt,
                                   ObjectRotationalMass1D)
@@ -51,9 +52,13 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     (``models.exudyn_drive.mount``). ``None``: both sit on the ground.
     """
     _check_forms(gear, creep_function, motor)
+    if params.vehicle.external and vehicle_node is None:
+        raise ValueError("vehicle.external = true without add_drive(vehicle_node=): the drive's vehicle speed is to "
+                         "come from your vehicle node; pass it, or set vehicle.external = false (V the constant "
+                         "track.V)")
     name = _drive_name(mbs, name)
     vehicle = _coordinate_spec(mbs, vehicle_node, "vehicle_node", "translation") if vehicle_node is not None else None
-    wheels = _wheel_specs(mbs, wheel_nodes) if wheel_nodes is not None else None
+    wheels = _wheel_specs(mbs, wheel_nodes, vehicle) if wheel_nodes is not None else None
     N_spec = _normal_force_spec(normal_force)
     mount_spec = _mount_spec(mbs, mount, wheels) if mount is not None else None
     y0 = initial_state(params)  # φ1..φ4, φ̇1..φ̇4, currents
@@ -145,10 +150,8 @@ def _add_couplings(mbs, d, items):
         if gear == "constraint":
             obj = ObjectConnectorCoordinateSpringDamper(markerNumbers=[m["gear"], wheel], stiffness=k,
                                                         damping=c, name=pre + "axle_" + side)
-        else:  # force on q_wheel − χ·q_pinion; generalized forces scale with the same factors
-            obj = ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], wheel], stiffness=k,
-                                                           damping=c, factor0=chi, factor1=1.0,
-                                                           name=pre + "axle_" + side)
+        else:
+            obj = _reduced_axle_half(mbs, items, side, k, c, chi)
         items.objects["axle_" + side] = mbs.AddObject(obj)
     if gear == "constraint":  # q_gear = χ·q_pinion
         items.objects["gear_mesh"] = mbs.AddObject(ObjectConnectorCoordinate(
@@ -156,3 +159,23 @@ def _add_couplings(mbs, d, items):
     else:
         items.objects["gear_mesh"] = None
 
+
+def _reduced_axle_half(mbs, items, side, k, c, chi):
+    """An axle half of the reduced form: the torque k·Δ + c·Δ̇ on Δ = q_wheel − χ·q_pinion, an
+    ``ObjectConnectorCoordinateSpringDamperExt`` with ``factor0 = χ`` whose force is a symbolic user function
+    (evaluated in C++) of exactly the connector's own arithmetic, stiffness·Δ + damping·Δ̇. Exudyn 1.13.6's
+    analytic Jacobian of this connector ignores its factors (docs/exudyn.md: a plain
+    ``ComputeLinearizedSystem()`` was wrong by up to 1.35e8); with a user function Exudyn differentiates it
+    numerically instead, with its default settings, to about 1e-9 of the hand-built matrices. The time series
+    stay those of the connector without the function bit for bit, and it allocates nothing per step."""
+    def axle_torque(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset, velocityOffset,
+                    dynamicFrictionForce, staticFrictionOffsetForce, exponentialDecayStatic, viscousFrictionFactor,
+                    frictionProportionalZone):
+        return stiffness * displacement + damping * velocity
+    uf = CreateSymbolicUserFunction(mbs, axle_torque, "springForceUserFunction",
+                                    itemTypeName="ObjectConnectorCoordinateSpringDamperExt")
+    items.symbolic.append(uf)
+    m = items.markers
+    return ObjectConnectorCoordinateSpringDamperExt(markerNumbers=[m["pinion"], m["wheel_" + side]], stiffness=k,
+                                                    damping=c, factor0=chi, factor1=1.0, springForceUserFunction=uf,
+                                                    name=items.name + ".axle_" + side)
