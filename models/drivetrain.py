@@ -49,7 +49,18 @@ class DrivetrainConstants(NamedTuple):
     chi_k3, chi_c3    χ·k3, χ·c3: right half at the gear  as k1, c1   −K[1, 3] = −K[3, 1], C …
     ================  ==================================  ==========  ==========================
 
-    The entries are the parameters of ``DriveParameters.drivetrain`` (paper, Table 2).
+    The entries are the parameters of ``DriveParameters.drivetrain`` (paper, Table 2). With a compliant gear
+    mesh (``drivetrain.mesh_stiffness``, ``models.gear_mesh``) the gear wheel is its own DOF: the pinion is
+    I_z alone (inv_I_pinion = 1/I_z, k_pinion = k1, c_pinion = c1), the axle halves do not reach it (chi_k2 …
+    chi_c3 = 0), and the fields below, zero for the rigid gear, carry the mesh and the gear wheel:
+
+    ================  ==================================  ==========
+    chi               gear ratio χ                        –
+    inv_I_gear        1/I_g                               1/(kg m²)
+    k_mesh, c_mesh    the mesh's contact stiffness and    Nm/rad,
+                      damping at the gear wheel           Nm s/rad
+    half_backlash     half the backlash angle             rad
+    ================  ==================================  ==========
     """
 
     inv_I_rotor: float
@@ -68,6 +79,11 @@ class DrivetrainConstants(NamedTuple):
     chi_c2: float
     chi_k3: float
     chi_c3: float
+    chi: float = 0.0
+    inv_I_gear: float = 0.0
+    k_mesh: float = 0.0
+    c_mesh: float = 0.0
+    half_backlash: float = 0.0
 
 
 def drivetrain_constants(params) -> DrivetrainConstants:
@@ -76,6 +92,13 @@ def drivetrain_constants(params) -> DrivetrainConstants:
     right-hand side gives the matrix product's numbers bit for bit."""
     d = params.drivetrain
     chi = d.chi
+    if d.mesh_stiffness is not None:  # the gear wheel is its own DOF (models.gear_mesh)
+        return DrivetrainConstants(
+            inv_I_rotor=1.0 / d.I_s, inv_I_pinion=1.0 / d.I_z, inv_I_wheel_l=1.0 / d.I_kl, inv_I_wheel_r=1.0 / d.I_kr,
+            k1=float(d.k1), c1=float(d.c1), k_pinion=float(d.k1), c_pinion=float(d.c1),
+            k2=float(d.k2), c2=float(d.c2), k3=float(d.k3), c3=float(d.c3),
+            chi_k2=0.0, chi_c2=0.0, chi_k3=0.0, chi_c3=0.0, chi=float(chi), inv_I_gear=1.0 / d.I_g,
+            k_mesh=float(d.mesh_stiffness), c_mesh=float(d.mesh_damping), half_backlash=0.5 * d.backlash)
     return DrivetrainConstants(
         inv_I_rotor=1.0 / d.I_s, inv_I_pinion=1.0 / (d.I_z + chi * chi * d.I_g),
         inv_I_wheel_l=1.0 / d.I_kl, inv_I_wheel_r=1.0 / d.I_kr,

@@ -39,8 +39,10 @@ def initial_state(params) -> tuple:
             raise ConfigError(f"initial.state = 'operating-point': the drive has no operating point to start "
                               f"from ({exc}); allowed then: 'synchronous' or 'rolling'") from None
         # relative angles θ_c = φ1 − φ2, θ_l = χφ2 − φ3, θ_r = χφ2 − φ4 with φ2 = 0; the stationary-frame
-        # currents at t = 0 equal the synchronous-frame ones
-        mech = (x[0], 0.0, -x[1] + 0.5 * tw, -x[2] - 0.5 * tw, x[3], x[4], x[5], x[6])
+        # currents at t = 0 equal the synchronous-frame ones. With a compliant mesh the gear wheel lags χφ2
+        # by its static deflection δ0 and the wheels with it (θ_l, θ_r are then φ_g − φ3, φ_g − φ4)
+        d0 = mesh_deflection(params, params.drivetrain.k2 * x[1] + params.drivetrain.k3 * x[2])
+        mech = (x[0], 0.0, -x[1] - d0 + 0.5 * tw, -x[2] - d0 - 0.5 * tw, x[3], x[4], x[5], x[6])
         currents = tuple(x[7:11])
     else:
         if ini.state == "rolling":
@@ -58,6 +60,30 @@ def initial_state(params) -> tuple:
             currents = (0.0, 0.0, 0.0, 0.0)
     T_l, T_r = (creep_torque(params, side, omega, V, 0.0) for side, omega in (("l", mech[6]), ("r", mech[7])))
     return mech + currents + (T_l, T_r, 0.0, V)
+
+
+def mesh_deflection(params, T_mesh):
+    """The static relative angle δ0 = χφ2 − φ_g [rad] of a compliant mesh (``models.gear_mesh``) carrying the
+    steady torque ``T_mesh`` [Nm at the gear wheel]: T/k_c beyond half the backlash, on the side T pushes; 0
+    with no torque, and for the rigid gear."""
+    d = params.drivetrain
+    if d.mesh_stiffness is None or T_mesh == 0.0:
+        return 0.0
+    return T_mesh / d.mesh_stiffness + (0.5 * d.backlash if T_mesh > 0.0 else -0.5 * d.backlash)
+
+
+def initial_gear(params, y0=None) -> tuple:
+    """(φ_g, φ̇_g) of the gear wheel at t = 0 with a compliant mesh, for the 16 initial states ``y0``
+    (:func:`initial_state` if None): χ·φ2 less the static deflection at the operating point
+    (:func:`mesh_deflection`; elsewhere the torque is zero and the pinion starts in the middle of the gap), and
+    χ·φ̇2."""
+    y0 = initial_state(params) if y0 is None else y0
+    d = params.drivetrain
+    d0 = 0.0
+    if params.initial.state == "operating-point":  # as initial_state: the steady axle torques k2·θ_l + k3·θ_r
+        x = operating_point(params, scan=False).x
+        d0 = mesh_deflection(params, d.k2 * x[1] + d.k3 * x[2])
+    return d.chi * y0[1] - d0, d.chi * y0[5]
 
 
 def creep_torque(params, side, omega_wheel, V, x):

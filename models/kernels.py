@@ -36,16 +36,22 @@ from electric.jitable import torque_capability
 
 from .contact import ContactScalars, ContactTables, contact_scalars, contact_tables, law_coefficients
 from .drivetrain import DrivetrainConstants, drivetrain_constants
+from .gear_mesh import GEAR_STATES, mesh_torque
 from .results import ANGLE_LIMIT, CURRENT_LIMIT, OMEGA_LIMIT, SPEED_LIMIT, TORQUE_LIMIT
 from .timeseries import STATES
 
 _capability = njit(torque_capability)  # compiled into the kernels that call it, like models.compiled's
+_mesh_torque = njit(inline="always")(mesh_torque)
 N_STATES = len(STATES)  # 16; y[N_STATES] is the energy accumulator
 N_Y = N_STATES + 1  # the length of a one-drive kernel's state vector
 
 #: Columns of a one-drive FOC kernel's output beyond the 16 states: the applied (commanded) stator voltage
 #: and the torque reference after anti-slip and the current limit.
 N_OUT = N_STATES + 3
+
+#: With a compliant gear mesh (``Combination.mesh``) the one-drive state has the gear wheel's angle and speed
+#: (``models.gear_mesh.GEAR_STATES``) at y[N_Y], y[N_Y + 1], after the energy; its output rows have them last.
+N_GEAR = len(GEAR_STATES)
 
 #: Entries per drive in the vehicle kernel's state: φ1..φ4, φ̇1..φ̇4, four currents, T_l, T_r, ∫p_el dt.
 DRIVE_BLOCK = 15
@@ -55,7 +61,7 @@ DRIVE_BLOCK = 15
 class Combination(NamedTuple):
     """A one-drive run's compile-time constants: the law kind under each wheel (−1 with patches: the
     table decides), whether it has patches, its relaxation (:func:`relaxation_kind`), and whether it has a
-    vehicle mass and FOC."""
+    vehicle mass, FOC and a compliant gear mesh (``models.gear_mesh``; off: the rigid gear's code alone)."""
 
     kind_l: int
     kind_r: int
@@ -63,6 +69,7 @@ class Combination(NamedTuple):
     relaxation: int
     vehicle_mass: bool
     foc: bool
+    mesh: bool = False
 
 
 class DrivePlant(NamedTuple):
@@ -150,7 +157,8 @@ def combination(params, ct=None) -> Combination:
     ct = ct if ct is not None else contact_tables(params)
     patch = ct.seg_start.shape[0] > 0
     return Combination(-1 if patch else int(ct.kinds[ct.law_l]), -1 if patch else int(ct.kinds[ct.law_r]), patch,
-                       relaxation_kind(ct), ct.vehicle_mass > 0.0, bool(params.foc))
+                       relaxation_kind(ct), ct.vehicle_mass > 0.0, bool(params.foc),
+                       params.drivetrain.mesh_stiffness is not None)
 
 
 def relaxation_kind(cs):
@@ -248,12 +256,33 @@ def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, d, km, ct, cs, cl, cr, N_scale_l
 
 
 @njit(inline="always")
-def _rhs(u_alpha, u_beta, y, dy, d, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH):
+def _mesh_rhs(y, dy, d):
+    """The compliant gear mesh's share (``models.gear_mesh``), added to what :func:`_drive_rhs` gave with the
+    pinion alone (``d`` the mesh's ``DrivetrainConstants``: no axle half on the pinion): −χ·T_mesh on the pinion,
+    the axle halves' pull of the gear wheel on the wheels, and the gear wheel's own equation
+    I_g·φ̈_g = T_mesh − k2·(φ_g − φ3) − c2·(φ̇_g − φ̇3) − k3·(φ_g − φ4) − c3·(φ̇_g − φ̇4), its states y[17], y[18]."""
+    phi_gear = y[N_Y]
+    om_gear = y[N_Y + 1]
+    T_mesh = _mesh_torque(d.chi * y[1] - phi_gear, d.chi * y[5] - om_gear, d.k_mesh, d.c_mesh, d.half_backlash)
+    axle_l = d.k2 * (phi_gear - y[2]) + d.c2 * (om_gear - y[6])
+    axle_r = d.k3 * (phi_gear - y[3]) + d.c3 * (om_gear - y[7])
+    dy[5] -= d.inv_I_pinion * (d.chi * T_mesh)
+    dy[6] += d.inv_I_wheel_l * (d.k2 * phi_gear + d.c2 * om_gear)
+    dy[7] += d.inv_I_wheel_r * (d.k3 * phi_gear + d.c3 * om_gear)
+    dy[N_Y] = om_gear
+    dy[N_Y + 1] = d.inv_I_gear * (T_mesh - axle_l - axle_r)
+
+
+@njit(inline="always")
+def _rhs(u_alpha, u_beta, y, dy, d, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH, MESH=False):
     """dy/dt of one drive's 16 states plus the energy accumulator (``y[16]``) into ``dy``; ``VEH``: the
-    vehicle's mass moves V (m_v·dV/dt = T_l/r_l + T_r/r_r − F_res(V)), else V is constant."""
+    vehicle's mass moves V (m_v·dV/dt = T_l/r_l + T_r/r_r − F_res(V)), else V is constant; ``MESH``: the
+    compliant gear mesh and the gear wheel's states y[17], y[18] (:func:`_mesh_rhs`)."""
     V = y[15]
     T_l, T_r = _drive_rhs(u_alpha, u_beta, y, dy, 0, y[14], V, d, km, ct, cs, cl, cr, 1.0, 1.0, KL, KR, PATCH, RELAX,
                           False)
+    if MESH:
+        _mesh_rhs(y, dy, d)
     dy[14] = V
     if VEH:
         dy[15] = (T_l / cs.r_l + T_r / cs.r_r - _resistance(V, cs.res_a, cs.res_b, cs.res_c, cs.v_min)) / cs.vehicle_mass
@@ -292,7 +321,7 @@ def rhs_at(u_alpha, u_beta, y, dy, plant):
     compiled function for every parameter set: ``models.reference.rhs``, the scipy peers)."""
     cs = plant.cs
     _rhs(u_alpha, u_beta, y, dy, plant.drive, plant.km, plant.ct, cs, plant.cl, plant.cr, -1, -1, True,
-         _relaxation_kind(cs), cs.vehicle_mass > 0.0)
+         _relaxation_kind(cs), cs.vehicle_mass > 0.0, False)
 
 
 # -- the checks, the controllers and the output rows ---------------------------------------------------
@@ -421,9 +450,9 @@ def _vehicle_row(out, row, y, plant, ctl):
 
 
 # -- the kernel factory ----------------------------------------------------------------------------------
-def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
-    """The RK4 kernel (:func:`kernel`) of these compile-time constants: :class:`Combination`'s fields, and
-    ``VEHICLE``, several drives on one vehicle, whose laws, features and supplies are read per drive at run
+def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False):
+    """The RK4 kernel (:func:`kernel`) of these compile-time constants: :class:`Combination`'s fields (``MESH``
+    its ``mesh``), and ``VEHICLE``, several drives on one vehicle, whose laws, features and supplies are read per drive at run
     time. ``stamp``, the package's source stamp, is in the kernel's closure: numba keys its cache index by the
     closure's contents, so an edit to any source file compiles the kernel anew (``models.numba_cache``)."""
 
@@ -438,8 +467,8 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
             forces = np.empty(n_drives)
             fb = np.empty(plant.n_bogie)
         else:
-            if y.shape[0] != N_Y:
-                raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries")
+            if y.shape[0] != N_Y + (N_GEAR if MESH else 0):
+                raise ValueError("the kernel's state vector has N_STATES + 1 = 17 entries (19 with the gear mesh)")
             drive, km, ct, cs, cl, cr = plant
             if FOC:  # the controller's fields bound once: read from the tuple in the step loop, and a helper
                 # taking the tuple, they cost 8 % of the run (0.0278 s against 0.0257 s, measured)
@@ -502,7 +531,7 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                         ua, ub = ua2, ub2
                     else:
                         ua, ub = ua1, ub1
-                    _rhs(ua, ub, tmp, dk, drive, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH)
+                    _rhs(ua, ub, tmp, dk, drive, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH, MESH)
                 if stage == 0:
                     for i in range(n):
                         acc[i] = dk[i]
@@ -521,6 +550,11 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
             for i in range(n):
                 y[i] += h / 6.0 * acc[i]
             status = _check_finite(y) if VEHICLE else _check(y)
+            if MESH and status == 0:  # the gear wheel's angle and speed: 1 + their index past the energy
+                for i in range(N_GEAR):
+                    if not math.isfinite(y[N_Y + i]) or abs(y[N_Y + i]) > (ANGLE_LIMIT if i == 0 else OMEGA_LIMIT):
+                        status = N_Y + i + 1
+                        break
             if status != 0:
                 return status, s + 1, row - row0
             if (step + 1) % stride == 0:
@@ -533,6 +567,9 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp):
                         out[row, 16] = hold[0]
                         out[row, 17] = hold[1]
                         out[row, 18] = hold[2]
+                    if MESH:
+                        out[row, out.shape[1] - 2] = y[N_Y]
+                        out[row, out.shape[1] - 1] = y[N_Y + 1]
                 row += 1
         return 0, n_steps, row - row0
     return rk4
@@ -548,13 +585,13 @@ def kernel(combo: Combination):
 
     advances ``y`` in place by ``n_steps`` steps of size ``h``, the step numbers from ``step0`` (t = t0 + step·h,
     no accumulated round-off); after every ``stride``-th step writes a row to ``out[row]`` from ``row0``: the 16
-    states, under FOC then the held command. ``plant`` is the :class:`DrivePlant`, ``ctl`` the
+    states, under FOC then the held command, with the gear mesh then φ_g, φ̇_g. ``plant`` is the :class:`DrivePlant`, ``ctl`` the
     :class:`FocControl` or None. status 0 is success, else 1 + the index of the state that left the physical
     range. Nothing is allocated per step."""
     stamp = numba_cache.source_stamp()  # a law registered since makes another kernel
     made = _KERNELS.get((combo, stamp))
     if made is None:
-        made = _KERNELS[combo, stamp] = _make_kernel(*combo, False, stamp)
+        made = _KERNELS[combo, stamp] = _make_kernel(*combo[:6], False, stamp, combo.mesh)
     return made
 
 

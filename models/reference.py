@@ -28,9 +28,10 @@ import numpy as np
 from electric.motor import supply_voltage
 
 from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, models.checks, the tests)
-from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
+from .gear_mesh import GEAR_STATES
+from .kernels import N_GEAR, N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
-from .initial import controller_initial_state, initial_state as _initial_state
+from .initial import controller_initial_state, initial_gear, initial_state as _initial_state
 from .results import Progress, SimulationDiverged, SimulationResult, run_steps
 from .timeseries import STATES, derived_columns
 
@@ -42,7 +43,12 @@ def initial_state(params):
 
 
 def rhs(params, t, y):
-    """The coupled right-hand side dy/dt of the 16 states at time ``t`` (a convenience wrapper)."""
+    """The coupled right-hand side dy/dt of the 16 states at time ``t`` (a convenience wrapper; the rigid gear:
+    a compliant mesh has two more states, which this form does not take)."""
+    if params.drivetrain.mesh_stiffness is not None:
+        raise ValueError("reference.rhs: drivetrain.mesh_stiffness is set, a compliant gear mesh with the gear "
+                         "wheel's two states beyond the 16; this wrapper is of the rigid gear only (run it with "
+                         "simulate)")
     y17 = np.zeros(N_STATES + 1)
     y17[:N_STATES] = y
     dy = np.zeros(N_STATES + 1)
@@ -81,8 +87,7 @@ def simulate(params, progress=True, stream_to=None):
     n_rows = n_steps // stride
     kernel, args, width, first = _kernel(params)
     out = np.empty((n_rows + 1, width))
-    y = np.zeros(N_STATES + 1)
-    y[:N_STATES] = first[:N_STATES]
+    y = _state_vector(params, first)
     out[0] = first
     chunk = max(stride, (int(0.25 / sim.h) // stride) * stride)  # progress every 0.25 s simulated
     bar = Progress("reference", n_steps, enabled=progress)
@@ -108,20 +113,37 @@ def simulate(params, progress=True, stream_to=None):
 
 def _kernel(params):
     """(kernel, its constant arguments, output width, the first output row) for ``params``: the kernel of its
-    laws, features and supply (``models.kernels.kernel``), under FOC with the controller's states."""
+    laws, features and supply (``models.kernels.kernel``), under FOC with the controller's states, with a
+    compliant gear mesh the gear wheel's two states last."""
     plant = drive_plant(params)
     run = kernel(combination(params, plant.ct))
     y0 = initial_state(params)
+    gear = np.array(initial_gear(params, y0)) if _has_mesh(params) else np.zeros(0)
     if not params.foc:
-        return run, (plant, None), N_STATES, y0
+        return run, (plant, None), N_STATES + gear.size, np.concatenate([y0, gear])
     ctl = foc_control(params)
-    return run, (plant, ctl), N_OUT, np.concatenate([y0, ctl.hold])  # the held command before the first sample
+    # the held command before the first sample
+    return run, (plant, ctl), N_OUT + gear.size, np.concatenate([y0, ctl.hold, gear])
+
+
+def _has_mesh(params):
+    return params.drivetrain.mesh_stiffness is not None
+
+
+def _state_vector(params, first):
+    """The kernel's state vector at the start from the first output row: the 16 states, the energy (0), with a
+    compliant mesh the gear wheel's angle and speed (the row's last two entries)."""
+    y = np.zeros(N_STATES + 1 + (N_GEAR if _has_mesh(params) else 0))
+    y[:N_STATES] = first[:N_STATES]
+    if _has_mesh(params):
+        y[N_STATES + 1:] = first[-N_GEAR:]
+    return y
 
 
 def batch_key(params):
     """What variants must share to be advanced together by :func:`simulate_batch`: (combination, h, steps,
-    stride); None for a run that goes alone (FOC, patches)."""
-    if params.foc:
+    stride); None for a run that goes alone (FOC, patches, a compliant gear mesh)."""
+    if params.foc or _has_mesh(params):
         return None
     combo = combination(params)
     if combo.patches:
@@ -184,14 +206,17 @@ def simulate_batch(params_list):
 
 
 def _series(params, t, rows):
-    """The time series of kernel output rows (16 states, then under FOC the held voltage and T_ref)."""
-    if rows.shape[1] > N_STATES:
-        return derived_columns(params, t, rows[:, :N_STATES], voltages=(rows[:, 16], rows[:, 17]), T_ref=rows[:, 18])
-    return derived_columns(params, t, rows)
+    """The time series of kernel output rows (16 states, then under FOC the held voltage and T_ref, with a
+    compliant gear mesh then the gear wheel's angle and speed)."""
+    gear = (rows[:, -2], rows[:, -1]) if _has_mesh(params) else None
+    if params.foc:
+        return derived_columns(params, t, rows[:, :N_STATES], voltages=(rows[:, 16], rows[:, 17]), T_ref=rows[:, 18],
+                               gear=gear)
+    return derived_columns(params, t, rows[:, :N_STATES], gear=gear)
 
 
 def _diverged(result, status, done, rows, t_last, y, sim):
-    name = STATES[status - 1]
+    name = (STATES + ("E_el",) + GEAR_STATES)[status - 1]
     t_fail = done * sim.h
     result.status = "diverged"
     result.message = (f"reference run diverged at t = {t_fail:.6g} s: {name} = {y[status - 1]!r} left the "
@@ -211,8 +236,7 @@ def _simulate_streamed(params, progress, path):
     chunk = chunk_rows * stride
     kernel, args, width, first = _kernel(params)
     buf = np.empty((chunk_rows + 1, width))
-    y = np.zeros(N_STATES + 1)
-    y[:N_STATES] = first[:N_STATES]
+    y = _state_vector(params, first)
     buf[0] = first
     bar = Progress("reference", n_steps, enabled=progress)
     kernel(y.copy(), 0.0, sim.h, 0, 0, stride, buf, 0, *args)

@@ -16,13 +16,14 @@ COLUMNS = ("t", "phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r",
            "omega_motor", "omega_pinion", "omega_wheel_l", "omega_wheel_r", "twist",
            "i_s_alpha", "i_s_beta", "i_r_d", "i_r_q",
            "T_motor", "T_creep_l", "T_creep_r", "slip_l", "slip_r", "p_el",
-           "V", "x_vehicle", "u_s_alpha", "u_s_beta", "T_ref", "T_axle_l", "T_axle_r")
+           "V", "x_vehicle", "u_s_alpha", "u_s_beta", "T_ref", "T_axle_l", "T_axle_r",
+           "phi_gear", "omega_gear", "T_mesh")
 UNITS = {"t": "s", "phi_motor": "rad", "phi_pinion": "rad", "phi_wheel_l": "rad", "phi_wheel_r": "rad",
          "omega_motor": "rad/s", "omega_pinion": "rad/s", "omega_wheel_l": "rad/s", "omega_wheel_r": "rad/s",
          "twist": "rad", "i_s_alpha": "A", "i_s_beta": "A", "i_r_d": "A", "i_r_q": "A",
          "T_motor": "Nm", "T_creep_l": "Nm", "T_creep_r": "Nm", "slip_l": "-", "slip_r": "-", "p_el": "W",
          "V": "m/s", "x_vehicle": "m", "u_s_alpha": "V", "u_s_beta": "V", "T_ref": "Nm",
-         "T_axle_l": "Nm", "T_axle_r": "Nm"}
+         "T_axle_l": "Nm", "T_axle_r": "Nm", "phi_gear": "rad", "omega_gear": "rad/s", "T_mesh": "Nm"}
 #: Order of the 16 model states, as every solver delivers them. The creep torques are states with
 #: creep relaxation (``track.relaxation_length > 0``); without it they are not, and their columns
 #: come from the law. V and x_vehicle are the vehicle's speed and position (V constant without a
@@ -134,21 +135,29 @@ class TimeSeries:
         return cls(np.hstack(blocks), vehicle_columns([name for name, _, _ in drives]))
 
 
-def derived_columns(params, t, states, creep_torques=None, voltages=None, T_ref=None) -> TimeSeries:
+def derived_columns(params, t, states, creep_torques=None, voltages=None, T_ref=None, gear=None) -> TimeSeries:
     """Assemble the full time series from times ``t`` (n,) and ``states`` (n, 16): twist, motor torque
     (Eq. 6), creep (Eq. 3, ``models.contact``), creep torques r·μ·N (Eq. 2) and p_el (Eq. 7).
     ``creep_torques`` (left, right), when a solver measured them, are taken as given; with creep
     relaxation they are the states. ``voltages`` (u_alpha, u_beta) are the applied stator voltage where
     it is not the line supply of Eq. (5): under FOC the inverter's command held over each sample period
     (with PWM its average over a carrier period, not the switched voltage). ``T_ref`` is the torque
-    reference under FOC after anti-slip and the current limit; NaN on the line."""
+    reference under FOC after anti-slip and the current limit; NaN on the line. ``gear`` (φ_g, φ̇_g) are the
+    gear wheel's states of a compliant mesh (``drivetrain.mesh_stiffness``, ``models.gear_mesh``), required
+    there; the rigid gear's are χ·φ2, χ·φ̇2. ``T_mesh`` is the torque of the pinion on the gear wheel: the mesh
+    law of ``models.gear_mesh``, or for the rigid gear (I_z·(T_axle_l + T_axle_r) + χ·I_g·T_clutch)/(I_z + χ²·I_g),
+    the pinion's and the gear wheel's equations with φ̈_g = χ·φ̈2 (T_clutch = k1·(φ1 − φ2) + c1·(φ̇1 − φ̇2))."""
     t = np.asarray(t, dtype=float)
     states = np.asarray(states, dtype=float)
+    if params.drivetrain.mesh_stiffness is not None and gear is None:
+        raise ValueError("derived_columns: a compliant gear mesh (drivetrain.mesh_stiffness) needs the gear wheel's "
+                         "states gear = (phi_gear, omega_gear)")
     with np.errstate(over="ignore", invalid="ignore"):  # a diverged run's rows are cut off by the caller
-        return _derived(params, t, states, creep_torques, voltages, T_ref)
+        out = _derived(params, t, states, creep_torques, voltages, T_ref, gear)
+    return TimeSeries(out)
 
 
-def _derived(params, t, states, creep_torques, voltages, T_ref):
+def _derived(params, t, states, creep_torques, voltages, T_ref, gear):
     n = t.shape[0]
     out = np.empty((n, len(COLUMNS)))
     out[:, 0] = t
@@ -167,10 +176,23 @@ def _derived(params, t, states, creep_torques, voltages, T_ref):
     out[:, INDEX["u_s_beta"]] = ub
     out[:, INDEX["p_el"]] = ua * ia + ub * ib  # Eq. (7) integrand
     out[:, INDEX["T_ref"]] = np.nan if T_ref is None else T_ref
-    # the torque each axle half carries from the gear to its wheel: k·(χφ2 − φ_wheel) + c·(χφ̇2 − φ̇_wheel)
+    # the torque each axle half carries from the gear to its wheel: k·(χφ2 − φ_wheel) + c·(χφ̇2 − φ̇_wheel), with
+    # a compliant mesh from the gear wheel's own angle
     d = params.drivetrain
-    for col, k, c, j in (("T_axle_l", d.k2, d.c2, 2), ("T_axle_r", d.k3, d.c3, 3)):
-        out[:, INDEX[col]] = k * (d.chi * states[:, 1] - states[:, j]) + c * (d.chi * states[:, 5] - states[:, 4 + j])
+    if gear is None:
+        phi_g, om_g = d.chi * states[:, 1], d.chi * states[:, 5]
+        for col, k, c, j in (("T_axle_l", d.k2, d.c2, 2), ("T_axle_r", d.k3, d.c3, 3)):
+            out[:, INDEX[col]] = k * (d.chi * states[:, 1] - states[:, j]) + c * (d.chi * states[:, 5] - states[:, 4 + j])
+        T_clutch = d.k1 * (states[:, 0] - states[:, 1]) + d.c1 * (states[:, 4] - states[:, 5])
+        T_axles = out[:, INDEX["T_axle_l"]] + out[:, INDEX["T_axle_r"]]
+        out[:, INDEX["T_mesh"]] = (d.I_z * T_axles + d.chi * d.I_g * T_clutch) / (d.I_z + d.chi * d.chi * d.I_g)
+    else:
+        phi_g, om_g = (np.asarray(g, dtype=float) for g in gear)
+        for col, k, c, j in (("T_axle_l", d.k2, d.c2, 2), ("T_axle_r", d.k3, d.c3, 3)):
+            out[:, INDEX[col]] = k * (phi_g - states[:, j]) + c * (om_g - states[:, 4 + j])
+        out[:, INDEX["T_mesh"]] = mesh_torque_array(d.chi * states[:, 1] - phi_g, d.chi * states[:, 5] - om_g, d)
+    out[:, INDEX["phi_gear"]] = phi_g
+    out[:, INDEX["omega_gear"]] = om_g
     V = states[:, 15]
     V_reg = np.maximum(np.abs(V), params.track.creep_speed_min)  # as contact.creep_speed
     relaxed = params.track.relaxation_length > 0
@@ -185,7 +207,15 @@ def _derived(params, t, states, creep_torques, voltages, T_ref):
             ct = ct or contact_tables(params)
             out[:, INDEX[col_T]] = creep_torque_vector(side, np.ascontiguousarray(states[:, j]),
                                                        np.ascontiguousarray(V), np.ascontiguousarray(states[:, 14]), ct)
-    return TimeSeries(out)
+    return out
+
+
+def mesh_torque_array(delta, delta_rate, d):
+    """``models.gear_mesh.mesh_torque`` over arrays of the mesh's relative angle and rate (drivetrain ``d``)."""
+    a = 0.5 * d.backlash
+    above, below = delta >= a, delta <= -a
+    return np.where(above, d.mesh_stiffness * (delta - a) + d.mesh_damping * delta_rate,
+                    np.where(below, d.mesh_stiffness * (delta + a) + d.mesh_damping * delta_rate, 0.0))
 
 
 def trapezoid(y, t):

@@ -55,6 +55,20 @@ class Drivetrain(_Section):
     k3: float = param(6.9e7, "Nm/rad", "right axle half stiffness, paper Sec. 3", gt=0)
     c3: float = param(50.0, "Nms/rad", "right axle half damping, paper Table 2", ge=0)
     chi: float = param(0.16, "–", "gear ratio, gear angle = chi · pinion angle, paper Table 2 (text: 1:6)", gt=0)
+    mesh_stiffness: float | None = param(
+        None, "Nm/rad", "gear-mesh contact stiffness k_c at the gear wheel (c·r_b², c the mesh stiffness along the "
+        "line of action, r_b the gear wheel's base radius; ISO 6336-1's c_γ ≈ 20 N/(mm·µm) per face width, "
+        "docs/drivetrain.md); None: the rigid gear of the paper (no gear-wheel DOF, no backlash). Given: the gear "
+        "wheel has its own DOF, joined to the pinion by the dead-zone spring of models.gear_mesh", gt=0)
+    backlash: float = param(
+        0.0, "rad", "total circumferential backlash of the mesh as an angle of the gear wheel (j_t / r_2, j_t the "
+        "backlash at the pitch circle, r_2 its radius; 0.1-0.5 mm is typical of traction gears, docs/drivetrain.md); "
+        "the mesh carries no torque while |chi·phi_pinion − phi_gear| < backlash/2. Needs mesh_stiffness; 0: no gap",
+        ge=(0.0, "the backlash is a gap: allowed 0 <= backlash [rad] (0: no gap)"))
+    mesh_damping: float = param(
+        0.0, "Nms/rad", "gear-mesh contact damping c_c at the gear wheel, acting only while the teeth are in contact "
+        "(the impact-pair model of Dubowsky & Freudenstein 1971); 0: none, only the paper's dampings act. Needs "
+        "mesh_stiffness", ge=0)
 
 
 @section

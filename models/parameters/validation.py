@@ -11,6 +11,7 @@ from electric import check_foc
 from electric.fieldspec import check_fields
 
 from ..contact import running_resistance
+from ..gear_mesh import rk4_mesh_check
 
 from .errors import ConfigError, ConfigTypeError
 from .law_config import make_adhesion_law
@@ -111,7 +112,22 @@ def _operating_point_sets_the_currents(ini):
                           f"operating point sets the currents; leave initial.currents at 'zero'")
 
 
+# ----------------------------------------------------------------------------------------------
+# [drivetrain]: the gear mesh (models.gear_mesh)
+# ----------------------------------------------------------------------------------------------
+def _mesh_needs_stiffness(d):
+    # a gap or a contact damping belongs to a compliant mesh: the rigid gear (mesh_stiffness None) has neither
+    if d.mesh_stiffness is None:
+        for key in ("backlash", "mesh_damping"):
+            value = getattr(d, key)
+            if value != 0.0:
+                raise ConfigError(f"drivetrain.{key} = {value!r} without drivetrain.mesh_stiffness: the rigid gear "
+                                  f"(mesh_stiffness unset) has no {key.replace('_', ' ')}; give the contact stiffness "
+                                  f"mesh_stiffness > 0 [Nm/rad at the gear wheel], or {key} = 0")
+
+
 SECTION_RULES = {
+    "drivetrain": (_mesh_needs_stiffness,),
     "track": (_speed_given_once, _patches, _adhesion),
     "simulation": (_steps_fit,),
     "initial": (_operating_point_sets_the_currents,),
@@ -207,4 +223,20 @@ def _envelope_holds(p, omega_start):
             f"supply.u_dc or supply.i_max")
 
 
-DRIVE_RULES = (_vehicle_speed, _foc)
+def _mesh_steps(p):
+    """A compliant gear mesh that RK4 (the reference, exudyn-rk4) cannot step at h is refused with its mode,
+    h·|λ| and the stiffness that would step (``models.gear_mesh.rk4_mesh_check``); the implicit solver steps it."""
+    d = p.drivetrain
+    if d.mesh_stiffness is None or p.simulation.solver == "exudyn-implicit":
+        return
+    refusal = rk4_mesh_check(d, p.simulation.h)
+    if refusal is not None:
+        raise ConfigError(refusal)
+    if p.foc and p.initial.state == "operating-point":
+        raise ConfigError("drivetrain.mesh_stiffness with supply.kind = 'foc' and initial.state = 'operating-point': "
+                          "the sampled drive's fixed point (models.steady_state_sampled) is built for the rigid gear "
+                          "only; allowed with a compliant mesh: initial.state = 'synchronous' or 'rolling', or the "
+                          "line supply")
+
+
+DRIVE_RULES = (_vehicle_speed, _foc, _mesh_steps)
