@@ -9,11 +9,13 @@ from exudyn.itemInterface import (MarkerNodeCoordinate, Node1D, ObjectConnectorC
                                   ObjectConnectorCoordinateSpringDamper, ObjectConnectorCoordinateSpringDamperExt,
                                   ObjectRotationalMass1D)
 
-from ..initial import initial_state
+from ..gear_mesh import has_mesh
+from ..initial import initial_gear, initial_state
 from .contact import CREEP_FUNCTIONS, _add_contact
 from .controller import DriveController
 from .coordinates import _check_initial_speeds, _coordinate_spec, _normal_force_spec, _wheel_specs
 from .items import DRIVES_KEY, DriveItems, _drive_name, _item_names
+from .mesh import add_gear_sensors, add_gear_wheel, add_mesh_couplings
 from .motor import MOTOR_FORMS, add_motor
 from .sensors import _add_sensors
 
@@ -54,6 +56,8 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
                        name=name, vehicle=vehicle, own_wheels=wheels is None)
     items.initial = {"rotor": (y0[0], y0[4]), "pinion": (y0[1], y0[5]), "wheel_l": (y0[2], y0[6]),
                      "wheel_r": (y0[3], y0[7])}
+    if has_mesh(params.drivetrain):  # the gear wheel's own DOF (models.exudyn_drive.mesh)
+        items.initial["gear"] = initial_gear(params, y0)
     _check_initial_speeds(mbs, params, vehicle, wheels, y0)
     _add_inertias(mbs, params.drivetrain, items, y0, wheels)
     _add_couplings(mbs, params.drivetrain, items)
@@ -65,6 +69,8 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
         items.controller.attach(mbs)
     if sensors:
         _add_sensors(mbs, params, items)
+        if has_mesh(params.drivetrain):
+            add_gear_sensors(mbs, items)
     mbs.variables.setdefault(DRIVES_KEY, []).append(name)
     items.item_names = sorted(n for n in _item_names(mbs) if n.startswith(name + "."))
     return items
@@ -83,8 +89,9 @@ def _check_forms(gear, creep_function, motor):
 def _add_inertias(mbs, d, items, y0, wheels):
     """The five inertias, each a ``Node1D`` with a coordinate marker and an ``ObjectRotationalMass1D``:
     rotor (I_s), pinion (I_z), gear (I_g: its own node in the constraint form, χ²·I_g on the pinion node
-    in the reduced form), left and right wheel (I_kl, I_kr). With the user's ``wheels`` only a marker on
-    each wheel's coordinate: the user's bodies carry the wheels' inertia."""
+    in the reduced form; with a compliant mesh always its own node, ``mesh.add_gear_wheel``), left and right
+    wheel (I_kl, I_kr). With the user's ``wheels`` only a marker on each wheel's coordinate: the user's bodies
+    carry the wheels' inertia."""
     pre = items.name + "."
     chi = d.chi
 
@@ -100,7 +107,9 @@ def _add_inertias(mbs, d, items, y0, wheels):
 
     inertia("rotor", d.I_s, y0[0], y0[4])
     n_pinion = inertia("pinion", d.I_z, y0[1], y0[5])
-    if items.gear == "constraint":
+    if has_mesh(d):
+        add_gear_wheel(mbs, d, items, items.initial["gear"])
+    elif items.gear == "constraint":
         inertia("gear", d.I_g, chi * y0[1], chi * y0[5])
     else:
         inertia("gear", chi * chi * d.I_g, 0.0, 0.0, node=n_pinion)  # gear inertia reflected to the pinion
@@ -123,7 +132,9 @@ def _add_inertias(mbs, d, items, y0, wheels):
 def _add_couplings(mbs, d, items):
     """What joins the inertias: the disc clutch (k1, c1) rotor → pinion, the axle halves (k2, c2 / k3, c3)
     and the gear mesh q_gear = χ·q_pinion — a constraint, or in the reduced form folded into the axle
-    halves, which then act on q_wheel − χ·q_pinion."""
+    halves, which then act on q_wheel − χ·q_pinion. With a compliant mesh: ``mesh.add_mesh_couplings``."""
+    if has_mesh(d):
+        return add_mesh_couplings(mbs, d, items)
     pre = items.name + "."
     chi = d.chi
     gear = items.gear

@@ -75,7 +75,12 @@ def linearized_mechanics(mbs, items, params, include_creep=False):
     With ``include_creep=False`` the contact's forces are switched off for the linearization (and back on),
     so the result is the drivetrain of Eq. (1) alone. With ``include_creep=True`` the damping matrix also
     holds the creep's slope, r²·N/V·dμ/ds on each wheel's diagonal. The linearization is of the whole
-    system; the reduction keeps this drive's four mechanical coordinates."""
+    system; the reduction keeps this drive's four mechanical coordinates. Of the rigid gear only: a compliant
+    mesh (``drivetrain.mesh_stiffness``) has a fifth, the gear wheel, which the four do not hold."""
+    if params.drivetrain.mesh_stiffness is not None:
+        raise ValueError("linearized_mechanics: drivetrain.mesh_stiffness is set (a compliant gear mesh, the gear "
+                         "wheel its own DOF); the reduction to (φ1, φ2, φ3, φ4) is of the rigid gear. The mesh in "
+                         "contact as a linear system: models.gear_mesh.mesh_matrices")
     switch = items.contact_switch
     if not include_creep:
         switch.SetValue(0.0) if hasattr(switch, "SetValue") else switch.__setitem__(0, 0.0)

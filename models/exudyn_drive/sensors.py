@@ -88,6 +88,8 @@ def timeseries_from_sensors(mbs, items, params=None, data=None) -> tuple[TimeSer
     if items.controller is not None:
         held = items.controller.held(t)
         extra = dict(voltages=(held[:, 0], held[:, 1]), T_ref=held[:, 2])
+    if "phi_gear" in data:  # a compliant gear mesh: the gear wheel's own node (models.exudyn_drive.mesh)
+        extra["gear"] = (data["phi_gear"][:n, 1], data["omega_gear"][:n, 1])
     ts = derived_columns(params, t, states, **extra)
     E_el = float(data["motor"][n - 1, 5]) if n else 0.0
     return ts, E_el
