@@ -109,3 +109,56 @@ def rk4_mesh_check(d, h):
             f"h·|λ| = {h * abs(worst):.4g}, and RK4's amplification there is {rk4_amplification(h * worst):.6g} > 1 "
             f"(stable for h·|λ| up to about {RK4_LIMIT}). Allowed at this h: mesh_stiffness <= about {k_max:.4g} "
             f"Nm/rad; or a smaller simulation.h")
+
+
+def static_deflection(d, T_mesh) -> float:
+    """The relative angle δ0 = χφ2 − φ_g [rad] of the mesh of ``d`` carrying the steady torque ``T_mesh``
+    [Nm at the gear wheel]: T/k_c beyond half the backlash, on the side T pushes; 0 with no torque."""
+    if T_mesh == 0.0:
+        return 0.0
+    return T_mesh / d.mesh_stiffness + (0.5 * d.backlash if T_mesh > 0.0 else -0.5 * d.backlash)
+
+
+# -- the mesh in the synchronous-frame model (models.steady_state.SyncFrameModel) ------------------------------
+# With a compliant mesh that model has two more states at its end, δ = χφ2 − φ_g at model.i_mesh and the gear
+# wheel's speed ω_g after it; θ_l, θ_r are then φ_g − φ3, φ_g − φ4 and the pinion's inertia is I_z alone
+# (model.J[1]). The functions below replace the rows of the rigid gear that change and add the two new ones.
+def sync_rhs(model, d, x, f):
+    """The mesh's rows of the synchronous-frame right-hand side ``f`` at ``x`` (in place)."""
+    chi = d.chi
+    w1, w2, w3, w4 = x[3], x[4], x[5], x[6]
+    delta, w_g = x[model.i_mesh], x[model.i_mesh + 1]
+    T_mesh = mesh_torque(delta, chi * w2 - w_g, d.mesh_stiffness, d.mesh_damping, 0.5 * d.backlash)
+    clutch = d.k1 * x[0] + d.c1 * (w1 - w2)
+    axle_l = d.k2 * x[1] + d.c2 * (w_g - w3)
+    axle_r = d.k3 * x[2] + d.c3 * (w_g - w4)
+    T_l, T_r = (x[model.i_T], x[model.i_T + 1]) if model.i_T is not None else \
+        (model.creep_torque(w3, "l", model.speed(x)), model.creep_torque(w4, "r", model.speed(x)))
+    f[1] = w_g - w3
+    f[2] = w_g - w4
+    f[4] = (clutch - chi * T_mesh) / d.I_z
+    f[5] = (axle_l - T_l) / d.I_kl
+    f[6] = (axle_r - T_r) / d.I_kr
+    f[model.i_mesh] = chi * w2 - w_g
+    f[model.i_mesh + 1] = (T_mesh - axle_l - axle_r) / d.I_g
+
+
+def sync_jacobian(model, d, x, Jm):
+    """The mesh's rows and columns of the synchronous-frame Jacobian ``Jm`` at ``x`` (in place): the dead zone's
+    slope k_c (and c_c) in contact, |δ| ≥ backlash/2, else 0 (free in the gap)."""
+    chi, i, g = d.chi, model.i_mesh, model.i_mesh + 1
+    contact = abs(x[i]) >= 0.5 * d.backlash
+    k_m, c_m = (d.mesh_stiffness, d.mesh_damping) if contact else (0.0, 0.0)
+    for row in (1, 2):  # θ̇_l = ω_g − ω3, θ̇_r = ω_g − ω4
+        Jm[row, 4], Jm[row, g] = 0.0, 1.0
+    Jm[4, :] = 0.0  # the pinion: I_z·ω̇2 = k1θ_c + c1(ω1 − ω2) − χ·T_mesh
+    Jm[4, 0], Jm[4, 3] = d.k1 / d.I_z, d.c1 / d.I_z
+    Jm[4, 4] = (-d.c1 - chi * chi * c_m) / d.I_z
+    Jm[4, i], Jm[4, g] = -chi * k_m / d.I_z, chi * c_m / d.I_z
+    for row, c, I_w in ((5, d.c2, d.I_kl), (6, d.c3, d.I_kr)):  # the axle halves from the gear wheel
+        Jm[row, 4], Jm[row, g] = 0.0, c / I_w
+    Jm[i, 4], Jm[i, g] = chi, -1.0  # δ̇ = χω2 − ω_g
+    Jm[g, i], Jm[g, 4] = k_m / d.I_g, chi * c_m / d.I_g  # I_g·ω̇_g = T_mesh − axle_l − axle_r
+    Jm[g, g] = (-c_m - d.c2 - d.c3) / d.I_g
+    Jm[g, 1], Jm[g, 2] = -d.k2 / d.I_g, -d.k3 / d.I_g
+    Jm[g, 5], Jm[g, 6] = d.c2 / d.I_g, d.c3 / d.I_g

@@ -6,6 +6,7 @@ the steady operating point of ``models.steady_state``.
 from __future__ import annotations
 
 from .contact import WheelLaws, creep_speed, regularized_mu
+from .gear_mesh import static_deflection
 from .parameters import ConfigError
 from .steady_state import NoOperatingPoint, operating_point
 from .steady_state_sampled import foc_fixed_point
@@ -63,13 +64,10 @@ def initial_state(params) -> tuple:
 
 
 def mesh_deflection(params, T_mesh):
-    """The static relative angle δ0 = χφ2 − φ_g [rad] of a compliant mesh (``models.gear_mesh``) carrying the
-    steady torque ``T_mesh`` [Nm at the gear wheel]: T/k_c beyond half the backlash, on the side T pushes; 0
-    with no torque, and for the rigid gear."""
+    """The static relative angle δ0 = χφ2 − φ_g [rad] of a compliant mesh carrying the steady torque ``T_mesh``
+    [Nm at the gear wheel] (``models.gear_mesh.static_deflection``); 0 for the rigid gear."""
     d = params.drivetrain
-    if d.mesh_stiffness is None or T_mesh == 0.0:
-        return 0.0
-    return T_mesh / d.mesh_stiffness + (0.5 * d.backlash if T_mesh > 0.0 else -0.5 * d.backlash)
+    return 0.0 if d.mesh_stiffness is None else static_deflection(d, T_mesh)
 
 
 def initial_gear(params, y0=None) -> tuple:

@@ -32,6 +32,7 @@ from functools import lru_cache
 import numpy as np
 
 from .adhesion import law_dmu
+from . import gear_mesh
 from .contact import (WheelLaws, creep_speed, law_value, origin_slope, regularized_slope, running_resistance,
                       slope_relaxation_length)
 
@@ -110,6 +111,12 @@ class SyncFrameModel:
         self.n = 11 + (2 if self.relax_L > 0 else 0) + (1 if self.mass > 0 else 0)
         self.i_T = 11 if self.relax_L > 0 else None        # index of T_l (T_r follows)
         self.i_V = self.n - 1 if self.mass > 0 else None    # index of V
+        # a compliant gear mesh: δ = χφ2 − φ_g and ω_g last, the pinion I_z alone (models.gear_mesh.sync_rhs)
+        self.mesh = d if gear_mesh.has_mesh(d) else None
+        self.i_mesh = self.n if self.mesh is not None else None
+        if self.mesh is not None:
+            self.n += 2
+            self.J[1] = d.I_z
         self.p = m.pole_pairs
         self.M = 1.5 * m.Lm
         self.Rs, self.Rr = m.Rs, m.Rr
@@ -211,6 +218,8 @@ class SyncFrameModel:
         if self.i_V is not None:
             r_l, r_r = self.wheels["l"][0], self.wheels["r"][0]
             f[self.i_V] = (T_l / r_l + T_r / r_r - self.resistance(V)) / self.mass
+        if self.mesh is not None:
+            gear_mesh.sync_rhs(self, self.mesh, x, f)
         return f
 
     def jacobian(self, x, creep_slope=True):
@@ -276,6 +285,8 @@ class SyncFrameModel:
         dW = np.zeros((4, 4))
         dW[2:4, 2:4] = -self.p * np.array([[0.0, -1.0], [1.0, 0.0]])
         Jm[7:11, 3] = -self.Linv @ (dW @ self.L @ I)
+        if self.mesh is not None:
+            gear_mesh.sync_jacobian(self, self.mesh, x, Jm)
         return Jm
 
     def creep_damping(self, omega_wheel, side="l"):
@@ -305,6 +316,9 @@ def _equilibrium_from_speed(model, omega):
         x[model.i_T], x[model.i_T + 1] = T_l, T_r
     if model.i_V is not None:
         x[model.i_V] = model.V
+    if model.mesh is not None:  # the mesh carries the axle halves' steady torques
+        x[model.i_mesh] = gear_mesh.static_deflection(model.mesh, T_l + T_r)
+        x[model.i_mesh + 1] = chi * omega
     return x
 
 

@@ -71,7 +71,12 @@ def _energy_shares(model, v):
         contact = sum(0.5 * abs(v[model.i_T + j]) ** 2 / _contact_stiffness(model, side)
                       for j, side in enumerate(("l", "r")))
     vehicle = 0.5 * model.mass * abs(v[model.i_V]) ** 2 / model.r ** 2 if model.i_V is not None else 0.0
-    total = kin.sum() + pot.sum() + mag + contact + vehicle
+    gear = mesh = 0.0
+    if model.mesh is not None:  # a compliant gear mesh: the gear wheel's inertia, the mesh spring (in contact)
+        g = model.i_mesh
+        gear = 0.5 * model.mesh.I_g * abs(v[g + 1]) ** 2
+        mesh = 0.5 * model.mesh.mesh_stiffness * abs(v[g]) ** 2
+    total = kin.sum() + pot.sum() + mag + contact + vehicle + gear + mesh
     names = ("rotor", "pinion", "wheel_l", "wheel_r")
     shares = {n: float(e / total) for n, e in zip(names, kin)}
     shares.update({n: float(e / total) for n, e in zip(("clutch", "axle_l", "axle_r"), pot)})
@@ -80,6 +85,8 @@ def _energy_shares(model, v):
         shares["contact"] = float(contact / total)
     if model.i_V is not None:
         shares["vehicle"] = float(vehicle / total)
+    if model.mesh is not None:
+        shares["gear"], shares["mesh"] = float(gear / total), float(mesh / total)
     return shares
 
 
@@ -97,10 +104,12 @@ def _name(model, lam, v, shares):
     if not oscillatory:
         return "rigid-body" if shares["clutch"] + shares["axle_l"] + shares["axle_r"] < 0.5 * mech else "mechanical-real"
     pot = {k: shares[k] for k in ("clutch", "axle_l", "axle_r")}
+    if shares.get("mesh", 0.0) > max(pot["clutch"], pot["axle_l"] + pot["axle_r"]):
+        return "gear-mesh"
     if pot["clutch"] > pot["axle_l"] + pot["axle_r"]:
         return "clutch"
     w3, w4, w2 = v[5], v[6], v[4]
-    gear = abs(model.chi * w2)
+    gear = abs(model.chi * w2) if model.mesh is None else abs(v[model.i_mesh + 1])
     if np.real(w3 * np.conj(w4)) < 0 and gear < 0.5 * max(abs(w3), abs(w4)):
         return "axle-antisymmetric"
     return "drivetrain-symmetric"
