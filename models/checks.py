@@ -343,6 +343,11 @@ def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True
     sim = params.simulation
     h = sim.h
     n_steps, rows, nbytes, seconds, stream = check_size(params, solver, allow_large, stream_dir)
+    if params.drivetrain.mesh_stiffness is not None and solver in EXPLICIT_SOLVERS:
+        from .gear_mesh import rk4_mesh_check  # the run's solver may not be the config's (wheelset-drive paper)
+        refusal = rk4_mesh_check(params.drivetrain, h)
+        if refusal is not None:
+            raise ConfigError(refusal)
     lam, where = system_eigenvalues(params)
     found = []
     h_max = math.inf

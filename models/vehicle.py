@@ -74,6 +74,12 @@ class VehicleParameters:
                               f"{', '.join(ARRANGEMENTS)} or a list of axles per bogie, e.g. [2, 2]")
         if len(self.axles) != sum(self.bogies):
             raise ConfigError(f"{len(self.axles)} axle parameter sets for {sum(self.bogies)} axles")
+        meshed = [i + 1 for i, a in enumerate(self.axles) if a.drivetrain.mesh_stiffness is not None]
+        if meshed:  # the vehicle's kernel and its Exudyn assembly carry the rigid gear only (models.gear_mesh)
+            raise ConfigError(f"axle {meshed[0]}: drivetrain.mesh_stiffness = "
+                              f"{self.axles[meshed[0] - 1].drivetrain.mesh_stiffness!r}: the gear mesh with backlash "
+                              f"is built for one drive (wheelset-drive simulate of a drive config), not yet for a "
+                              f"vehicle; allowed in a vehicle: the rigid gear (leave mesh_stiffness unset)")
         for key, bound in (("car_body_mass", "> 0 [kg]"), ("bogie_mass", ">= 0 [kg] (0: the bogies' mass lumped "
                                                                           "into the car body)"),
                            ("resistance_a", ">= 0"), ("resistance_b", ">= 0"), ("resistance_c", ">= 0"),
