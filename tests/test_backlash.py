@@ -182,3 +182,32 @@ def test_h_omega_bound_matches_the_contact_frequency():
     limit = float(msg.split("mesh_stiffness <= about ")[1].split(" ")[0])
     omega_limit = math.sqrt(limit / effective_inertia(p.replace(drivetrain=dict(mesh_stiffness=limit)).drivetrain))
     assert 0.9 * 2.785 < 1e-4 * omega_limit < 1.05 * 2.785
+
+
+def test_the_linearization_holds_the_mesh_in_contact():
+    """The synchronous-frame model with the mesh: its operating point is an equilibrium with the mesh deflected
+    T/k_c beyond half the gap, its Jacobian equals central differences of its right-hand side, and the
+    axle-antisymmetric mode (the gear wheel at its node with equal wheels) is the rigid gear's."""
+    from finite_difference import sync_frame_jacobians
+
+    from models.analysis import stability as st
+    from models.steady_state import SyncFrameModel
+    p = DriveParameters().replace(drivetrain=MESH)
+    op, J, Jn = sync_frame_jacobians(p)
+    model = SyncFrameModel(p)
+    assert model.n == 13 and model.i_mesh == 11
+    f = model.rhs(op.x)
+    assert np.max(np.abs(f)) < 1e-6
+    d = p.drivetrain
+    T = op.T_creep_l + op.T_creep_r
+    assert op.x[11] == pytest.approx(0.5 * d.backlash + T / d.mesh_stiffness, rel=1e-9)
+    assert np.max(np.abs(J - Jn)) <= 1e-6 * np.max(np.abs(J))
+    rigid, mesh = (st.axle_mode(st.modes(q)) for q in (DriveParameters(), p))
+    assert mesh.growth_rate == pytest.approx(rigid.growth_rate, rel=1e-9)
+    assert any(m.name == "gear-mesh" for m in st.modes(p))
+
+
+def test_a_vehicle_refuses_the_compliant_mesh():
+    from models.vehicle import vehicle_from_dict
+    with pytest.raises(ConfigError, match=r"axle 1: drivetrain.mesh_stiffness = 220000000.0.*not yet for a vehicle"):
+        vehicle_from_dict({"locomotive": {"arrangement": "Bo'Bo'"}, "drivetrain": {"mesh_stiffness": 2.2e8}})
