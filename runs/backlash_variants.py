@@ -1,6 +1,7 @@
 """What gear backlash changes in the paper's seven variants (issue 22 item 5; docs/drivetrain.md, "Gear
 backlash"): each variant of Table 3 with the paper's rigid gear and with the compliant mesh of
-runs/backlash.toml (a gap, a contact stiffness from ISO 6336's c_γ, contact damping), reference solver.
+runs/backlash.toml (a gap, a contact stiffness from ISO 6336's c_γ, contact damping), and with that mesh
+without its gap (the same k_c and c_c, backlash 0: what the gap itself changes); reference solver.
 
     python runs/backlash_variants.py [--out out/backlash] [--force] [--backlash-mm 0.3]
 
@@ -9,7 +10,8 @@ the paper's reading) and the saturated limit cycle, started at the operating poi
 (``models.analysis.paper.saturation_run``, the amplitude claims' quantity). Per run: the electric energy, the
 twist amplitude and frequency, the mesh torque's range and how often it reverses (contact changes flank), the
 share of time in the gap, the axle torque, and the axle mode's growth rate from the eigenvalues
-(``models.analysis.paper.axle_growth_rate``: with the mesh in contact at the operating point, k_c in series).
+(``models.analysis.paper.axle_growth_rate``: with the mesh in contact at the operating point, k_c in series) and
+the drivetrain-symmetric mode's (the one the gear wheel takes part in).
 Writes ``backlash_variants.csv``, ``backlash_variants.png`` and ``backlash_variants.md`` to ``--out``.
 """
 import argparse
@@ -20,6 +22,7 @@ import numpy as np
 
 from models import load_config, loads_config, simulate
 from models.analysis.merit import peak
+from models.analysis import stability
 from models.analysis.paper import axle_growth_rate, hann_spectrum, paper_variants, saturation_run
 from models.output import prepare_out
 from models.timeseries import twist_amplitude
@@ -49,14 +52,18 @@ def figures(ts, params):
 def run_variant(name, params):
     """The rows (1-s start and saturated) of one variant's ``params``."""
     r = simulate(params, "reference", progress=False)
-    row = {"variant": name, "gear": "rigid" if params.drivetrain.mesh_stiffness is None else "backlash",
-           "E_el_kWs": r.E_el / 1e3}
+    d = params.drivetrain
+    gear = "rigid" if d.mesh_stiffness is None else ("backlash" if d.backlash > 0 else "mesh, no gap")
+    row = {"variant": name, "gear": gear, "E_el_kWs": r.E_el / 1e3}
     row.update({f"start_{k}": v for k, v in figures(r.timeseries, params).items()})
     ts_sat, merit = saturation_run(params, params.simulation.t_end)
     row.update({f"saturated_{k}": v for k, v in figures(ts_sat, params).items()})
     row["saturated_amplitude_mrad"] = 1e3 * merit["saturated_amplitude_rad"]
     row["saturated"] = merit["saturated"]
     row["axle_growth_rate_1_s"] = axle_growth_rate(params)
+    sym = [m for m in stability.modes(params) if m.name == "drivetrain-symmetric"]
+    row["symmetric_growth_rate_1_s"] = sym[0].growth_rate if sym else float("nan")
+    row["symmetric_frequency_Hz"] = sym[0].frequency_Hz if sym else float("nan")
     return row, r.timeseries, ts_sat
 
 
@@ -74,7 +81,7 @@ def plot(path, runs, rows, label):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     for ax, name in zip(axes[0], ("k2=k3=6.9e+07", "k2=k3=3.5e+07")):
-        for gear, color in (("rigid", "0.4"), ("backlash", "C3")):
+        for gear, color in (("rigid", "0.4"), ("mesh, no gap", "C0"), ("backlash", "C3")):
             ts = runs[name, gear]
             ax.plot(ts.t, ts["T_mesh"] / 1e3, color=color, lw=0.5, alpha=0.8, label=f"{gear}")
         ax.axhline(0.0, color="k", lw=0.5)
@@ -84,9 +91,9 @@ def plot(path, runs, rows, label):
     x = np.arange(len(names))
     for ax, key, ylabel in ((axes[1, 0], "saturated_amplitude_mrad", "saturated twist amplitude [mrad]"),
                             (axes[1, 1], "E_el_kWs", r"$E_\mathrm{el}$ over the 1-s start [kWs]")):
-        for j, (gear, color) in enumerate((("rigid", "0.5"), ("backlash", "C3"))):
+        for j, (gear, color) in enumerate((("rigid", "0.5"), ("mesh, no gap", "C0"), ("backlash", "C3"))):
             vals = [next(r[key] for r in rows if r["variant"] == n and r["gear"] == gear) for n in names]
-            ax.bar(x + (j - 0.5) * 0.38, vals, 0.38, color=color, label=gear)
+            ax.bar(x + (j - 1) * 0.27, vals, 0.27, color=color, label=gear)
         ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
         ax.set_ylabel(ylabel)
         ax.legend(fontsize=8)
@@ -100,12 +107,14 @@ def report(path, rows, label):
     cols = ("E_el_kWs", "start_twist_amplitude_mrad", "start_T_mesh_min_kNm", "start_T_mesh_max_kNm",
             "start_mesh_reversals", "start_time_in_gap", "saturated_amplitude_mrad", "saturated_twist_frequency_Hz",
             "saturated_T_mesh_min_kNm", "saturated_T_mesh_max_kNm", "saturated_mesh_reversals",
-            "saturated_time_in_gap", "saturated_T_axle_l_max_kNm", "axle_growth_rate_1_s")
+            "saturated_time_in_gap", "saturated_T_axle_l_max_kNm", "axle_growth_rate_1_s", "symmetric_frequency_Hz",
+            "symmetric_growth_rate_1_s")
     lines = [f"# The paper's seven variants with gear backlash ({label})", "",
              "Made by `python runs/backlash_variants.py`; reference solver. `start_`: the paper's 1-s direct-on-line "
              "start (Table 3's run; the twist at t_k = 1 s is the paper's reading, a transient). `saturated_`: from "
              "the operating point to the limit cycle, 6 s (the amplitude's quantity). Reversals: sign changes of the "
-             "mesh torque (the pinion changes flank). Growth rate: the axle mode's Re λ at the operating point.", "",
+             "mesh torque (the pinion changes flank). Growth rates: Re λ of the axle-antisymmetric and the drivetrain-symmetric "
+             "modes at the operating point (the mesh in contact there: k_c in series).", "",
              "| variant | gear | " + " | ".join(cols) + " |", "|" + "---|" * (len(cols) + 2)]
     for r in rows:
         lines.append(f"| {r['variant']} | {r['gear']} | " + " | ".join(
@@ -132,7 +141,8 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     rows, runs = [], {}
     for name, overrides in paper_variants():
-        for gear, base in (("rigid", rigid), ("backlash", mesh)):
+        for gear, base in (("rigid", rigid), ("mesh, no gap", mesh.replace(drivetrain=dict(backlash=0.0))),
+                           ("backlash", mesh)):
             row, ts, _ = run_variant(name, base.replace(**overrides))
             rows.append(row)
             runs[name, gear] = ts
