@@ -96,7 +96,10 @@ def plot(path, runs, rows, label):
             ax.bar(x + (j - 1) * 0.27, vals, 0.27, color=color, label=gear)
         ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
         ax.set_ylabel(ylabel)
-        ax.legend(fontsize=8)
+        if key == "E_el_kWs":  # the differences are a few per cent: not from zero
+            low = min(r[key] for r in rows)
+            ax.set_ylim(0.98 * low, 1.01 * max(r[key] for r in rows))
+        ax.legend(fontsize=8, loc="lower right")
     fig.suptitle(f"The paper's seven variants, rigid gear and {label}")
     fig.tight_layout()
     fig.savefig(path, dpi=130)
