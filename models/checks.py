@@ -107,16 +107,25 @@ def mechanical_modes(params):
 
     The rigid-body rotation has the eigenvalue 0, which eigh returns as a rounding error of about
     1e-16·ω²_max; an eigenvalue up to 1e-9·ω²_max (a mode below 3e-5 of the fastest frequency) counts as it.
-    Every mode above that is physical and is kept: ``check_run`` must see even a very soft one."""
+    Every mode above that is physical and is kept: ``check_run`` must see even a very soft one. With a compliant
+    gear mesh (``drivetrain.mesh_stiffness``) the five-DOF drivetrain with the mesh in contact
+    (``models.gear_mesh.mesh_matrices``; its fifth mode the mesh's own), the gear wheel's angle left out of the
+    shares below."""
     from .reference import matrices
-    I, K, _ = matrices(params)
+    if params.drivetrain.mesh_stiffness is not None:
+        from .gear_mesh import mesh_matrices
+        I, K, _ = mesh_matrices(params.drivetrain)
+        keep = [0, 1, 3, 4]  # φ1, φ2, φ3, φ4 of the mode shape
+    else:
+        I, K, _ = matrices(params)
+        keep = [0, 1, 2, 3]
     s = 1.0 / np.sqrt(np.diag(I))
     w2, vec = np.linalg.eigh(K * s[:, None] * s[None, :])
     modes = []
     for j in np.argsort(w2):
         if w2[j] <= 1e-9 * max(1.0, float(np.max(w2))):
             continue  # the rigid-body mode
-        v = vec[:, j] * s  # back to angles
+        v = (vec[:, j] * s)[keep]  # back to angles
         share = float((v[2] - v[3]) ** 2 / np.sum(v ** 2))
         pinion = float(abs(v[1]) / np.max(np.abs(v)))
         modes.append(MechanicalMode("", float(math.sqrt(w2[j]) / (2 * math.pi)), share, pinion))

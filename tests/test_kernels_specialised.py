@@ -58,7 +58,7 @@ def test_each_combination_is_compiled_once():
     p = loads_config("", START)
     combo = combination(p)
     assert kernel(combo) is kernel(combo)
-    assert combo == (0, 0, False, False, False, False)
+    assert combo == (0, 0, False, False, False, False, False)  # the last: no compliant gear mesh
 
 
 def test_the_named_drivetrain_constants_are_the_entries_of_the_hand_built_matrices():
