@@ -11,9 +11,11 @@ __all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
 
 
 def _check_damping(params):
-    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``)."""
-    from .steady_state_sampled import check_active_damping
+    """An unstable sampled current loop, and an active damper that destabilises the sampled drive, are refused
+    (``models.steady_state_sampled``)."""
+    from .steady_state_sampled import check_active_damping, check_current_loop
     try:
+        check_current_loop(params)
         check_active_damping(params)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None

@@ -283,3 +283,123 @@ def check_active_damping(params, margin=0.0):
             f"damper the fastest mode grows at {off.real:+.3g} 1/s): lower the gain or correct the phase "
             f"(docs/foc.md, \"Active damping\")")
     return on.real, off.real
+
+
+#: The states of the sampled map that make up the current loop and what it drives directly: the motor's
+#: currents, the flux estimator, the current controller's integrators, the held and delayed voltage commands, and
+#: the motor side of the drivetrain (rotor, clutch, pinion). The axle, the wheels, the creep torques, the vehicle
+#: speed, the traction control (speed PI, ramp) and the active damper's filter are held: the modes the creep
+#: slope excites (the paper's axle mode, the rigid-body runaway) need the wheels and are not part of it.
+CURRENT_LOOP_STATES = ("i_s_d", "i_s_q", "i_r_d", "i_r_q", "psi_hat", "x_d", "x_q", "u_next_d", "u_next_q",
+                       "u_d_next", "u_q_next", "u_prev_d", "u_prev_q", "theta_clutch", "omega_motor", "omega_pinion")
+_LOOP = {}  # params.to_toml() -> current_loop_growth(params): the check runs before every FOC run
+
+
+def current_loop_modes(m, z):
+    """λ = ln(μ)/T_s [1/s] of the current loop of the map ``m`` at ``z``: the eigenvalues μ of the map's
+    Jacobian restricted to ``CURRENT_LOOP_STATES`` (every other state reset to ``z`` each period: the wheels,
+    the creep and the torque reference held). A state that nothing drives and that drives nothing (μ = 1,
+    unused by this controller) is left out. With the rotor speed held too the loop misses an instability of
+    the rotor-clutch mode through the loop's delay (T_s = 2 ms, alpha_c = 400 rad/s: 217 Hz, +65 1/s)."""
+    cols = [m.names.index(n) for n in CURRENT_LOOP_STATES]
+    J = np.empty((len(cols), len(cols)))
+    for k, j in enumerate(cols):
+        dz = 1e-6 * max(1.0, abs(z[j]))
+        zp, zm = z.copy(), z.copy()
+        zp[j] += dz
+        zm[j] -= dz
+        J[:, k] = ((m.step(zp) - m.step(zm)) / (2.0 * dz))[cols]
+    e = np.eye(len(cols))
+    keep = [k for k in range(len(cols)) if not (np.allclose(J[:, k], e[:, k], rtol=0, atol=1e-12)
+                                                and np.allclose(J[k], e[k], rtol=0, atol=1e-12))]
+    mu = np.linalg.eigvals(J[np.ix_(keep, keep)])
+    with np.errstate(divide="ignore", invalid="ignore"):  # μ = 0: a state the next sample overwrites (λ = −∞)
+        return np.log(mu.astype(complex)) / m.T_s
+
+
+def current_loop_growth(params):
+    """The current loop's fastest mode under FOC, the wheels held (:func:`current_loop_modes`), linearized at
+    the continuous approximation of the operating point (``SampledFocMap.initial_guess``; the loop's modes
+    depend on the speed, the flux and the current there, not on the exact fixed point): λ [1/s], complex.
+    None if the drive has no operating point to linearize at (the run-time overcurrent trip still acts)."""
+    from .steady_state import NoOperatingPoint
+    key = params.to_toml()
+    if key not in _LOOP:
+        try:
+            m = SampledFocMap(params)
+            z, _ = m.initial_guess()
+        except NoOperatingPoint:
+            lam = None
+        else:
+            modes = current_loop_modes(m, z)
+            modes = modes[np.isfinite(modes)]
+            lam = complex(modes[int(np.argmax(modes.real))]) if modes.size else None
+        if len(_LOOP) > 256:
+            _LOOP.clear()
+        _LOOP[key] = lam
+    return _LOOP[key]
+
+
+def _largest_stable_alpha_c(params, iterations=8):
+    """The largest alpha_c [rad/s] below ``params.supply.alpha_c`` at which the current loop's fastest mode
+    decays at this T_s and operating point (bisection in ln alpha_c down to 1e-3 × it), or None if none does."""
+    a_hi = float(params.supply.alpha_c)
+    a_lo = 1e-3 * a_hi
+
+    def stable(a):
+        lam = current_loop_growth(params.replace(supply={"alpha_c": a}))
+        return lam is not None and lam.real <= 0.0
+    if not stable(a_lo):
+        return None
+    for _ in range(iterations):
+        a = math.sqrt(a_lo * a_hi)
+        a_lo, a_hi = (a, a_hi) if stable(a) else (a_lo, a)
+    return a_lo
+
+
+def _largest_stable_T_s(params):
+    """The largest T_s [s], a whole multiple of h below ``params.supply.T_s``, at which the current loop's
+    fastest mode decays at this alpha_c (bisection on the multiple, assuming one boundary), or None."""
+    from .parameters import ConfigError
+    h = params.simulation.h
+
+    def stable(n):
+        try:
+            lam = current_loop_growth(params.replace(supply={"T_s": n * h}))
+        except ConfigError:  # e.g. a T_s the carrier does not allow
+            return False
+        return lam is not None and lam.real <= 0.0
+    n_lo, n_hi = 1, int(round(params.supply.T_s / h))
+    if not stable(n_lo):
+        return None
+    while n_hi - n_lo > 1:
+        n = (n_lo + n_hi) // 2
+        n_lo, n_hi = (n, n_hi) if stable(n) else (n_lo, n)
+    return n_lo * h
+
+
+def check_current_loop(params):
+    """Refuse a FOC run whose sampled current loop is unstable: a mode of :func:`current_loop_growth` (the exact
+    one-period map, delay and zero-order hold, the wheels held) that grows. Such a loop drives the currents
+    to kA within tens of ms. The modes the creep slope excites (the self-excited axle mode) need the wheels:
+    they are not part of it and are never refused. Raises ``ValueError`` naming T_s, alpha_c, the mode and the largest stable alpha_c measured
+    on the map at this T_s; returns the fastest mode's growth rate [1/s] (None: nothing to check)."""
+    if not params.foc:
+        return None
+    lam = current_loop_growth(params)
+    if lam is None or lam.real <= 0.0:
+        return None if lam is None else lam.real
+    s = params.supply
+    a_max = _largest_stable_alpha_c(params)
+    allowed = (f"at T_s = {s.T_s!r} s the loop is stable up to alpha_c ≈ {a_max:.3g} rad/s (alpha_c·T_s ≈ "
+               f"{a_max * s.T_s:.3g}, measured on the map)" if a_max is not None else
+               f"at T_s = {s.T_s!r} s no alpha_c down to {1e-3 * s.alpha_c:.3g} rad/s is stable")
+    if a_max is None:
+        T_max = _largest_stable_T_s(params)
+        allowed += (f"; at alpha_c = {s.alpha_c!r} rad/s it is stable for T_s up to {T_max:.3g} s (measured on the "
+                    f"map, T_s a whole multiple of simulation.h)" if T_max is not None else "")
+    raise ValueError(
+        f"supply.T_s = {s.T_s!r} s with supply.alpha_c = {s.alpha_c!r} rad/s (alpha_c·T_s = {s.alpha_c * s.T_s:.3g}): "
+        f"the sampled current loop is unstable, its mode at {abs(lam.imag) / (2 * math.pi):.1f} Hz grows at "
+        f"{lam.real:+.4g} 1/s (the one-period map with its delay and zero-order hold, the wheels held); "
+        f"{allowed}; docs/foc.md, \"Stability of the sampled current loop\"")
