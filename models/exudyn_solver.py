@@ -15,7 +15,7 @@ import exudyn as exu
 from .exudyn_drive import (add_drive, add_vehicle_mass, sensor_data, sensor_states, settings_for,
                            timeseries_from_sensors)
 from .exudyn_drive.motor import MotorStateDiverged
-from .results import Progress, SimulationResult, first_bad_row, run_steps
+from .results import Progress, SimulationResult, first_bad_row, overcurrent_message, overcurrent_row, run_steps
 
 # ----------------------------------------------------------------------------------------------
 # Solvers
@@ -104,6 +104,11 @@ def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, name
             if bad is not None:
                 failure = ((f"{d.name}: " if named else "")
                            + f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s")
+            trip = overcurrent_row(states[:, 8], states[:, 9], d.params.supply.i_max) if d.params.foc else None
+            if trip is not None and (bad is None or trip < bad[0]):  # the inverter's overcurrent trip
+                i_s = float(np.hypot(states[trip, 8], states[trip, 9]))
+                failure = ((f"{d.name}: " if named else "")
+                           + overcurrent_message(t_piece[trip], i_s, d.params.supply.i_max))
     wall = time.perf_counter() - t0
     merged = [{key: np.concatenate([pc[k][key] for pc in pieces if len(pc[k][key])], axis=0) for key in pieces[0][k]}
               for k in range(len(drives))]

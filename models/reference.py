@@ -31,7 +31,7 @@ from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, mod
 from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_state as _initial_state
-from .results import Progress, SimulationDiverged, SimulationResult, run_steps
+from .results import Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row, run_steps
 from .timeseries import STATES, derived_columns
 
 
@@ -64,6 +64,28 @@ def foc_control(params) -> FocControl:
                       u_dc=float(s.u_dc), f_sw=float(s.f_sw))
 
 
+TRIPPED = -1  # the status of a run stopped by its overcurrent trip (``models.results.OVERCURRENT_FACTOR``)
+
+
+def _advance(kernel, y, h, done, n, stride, out, row0, args):
+    """``kernel`` over ``n`` steps from step ``done``, writing rows from ``row0`` of ``out``: (status, steps,
+    rows). Under FOC a current beyond the trip (``overcurrent_row``) stops it at the first such row: the
+    piece is run again from its start to that row, so that the state, the energy and the rows end there
+    (status ``TRIPPED``)."""
+    ctl = args[1]
+    if ctl is None:
+        return kernel(y, 0.0, h, done, n, stride, out, row0, *args)
+    saved = [a.copy() for a in (y, ctl.fstate, ctl.fout, ctl.tstate, ctl.tout, ctl.hold)]
+    status, did, wrote = kernel(y, 0.0, h, done, n, stride, out, row0, *args)
+    trip = overcurrent_row(out[row0:row0 + wrote, 8], out[row0:row0 + wrote, 9], ctl.cp.i_max)
+    if trip is None:
+        return status, did, wrote
+    for a, b in zip((y, ctl.fstate, ctl.fout, ctl.tstate, ctl.tout, ctl.hold), saved):
+        a[:] = b
+    _, did, wrote = kernel(y, 0.0, h, done, (trip + 1) * stride - done % stride, stride, out, row0, *args)
+    return TRIPPED, did, wrote
+
+
 #: Rows of the time series a streamed run keeps in memory for its summary (the run's tail).
 STREAM_TAIL_ROWS = 1 << 20
 
@@ -91,7 +113,7 @@ def simulate(params, progress=True, stream_to=None):
     done, rows, status = 0, 1, 0
     while done < n_steps:
         n = min(chunk, n_steps - done)
-        status, did, wrote = kernel(y, 0.0, sim.h, done, n, stride, out, rows, *args)
+        status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, out, rows, args)
         done += did
         rows += wrote
         bar.update(done)
@@ -191,9 +213,13 @@ def _series(params, t, rows):
 
 
 def _diverged(result, status, done, rows, t_last, y, sim):
-    name = STATES[status - 1]
     t_fail = done * sim.h
     result.status = "diverged"
+    if status == TRIPPED:
+        why = overcurrent_message(t_fail, float(np.hypot(y[8], y[9])), result.params.supply.i_max)
+        result.message = f"reference run stopped: {why}; {rows} rows up to t = {t_last:.6g} s are kept"
+        raise SimulationDiverged(result.message, result)
+    name = STATES[status - 1]
     result.message = (f"reference run diverged at t = {t_fail:.6g} s: {name} = {y[status - 1]!r} left the "
                       f"physical range; {rows} rows up to t = {t_last:.6g} s are kept")
     raise SimulationDiverged(result.message, result)
@@ -237,7 +263,7 @@ def _simulate_streamed(params, progress, path):
             if done >= n_steps or status:
                 break
             n = min(chunk, n_steps - done)
-            status, did, wrote = kernel(y, 0.0, sim.h, done, n, stride, buf, 0, *args)
+            status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, buf, 0, args)
             done += did
             pending = wrote
             bar.update(done)

@@ -17,6 +17,11 @@ CURRENT_LIMIT = 1.0e6
 ANGLE_LIMIT = 1.0e9
 TORQUE_LIMIT = 1.0e8   # |T_creep| [Nm]
 SPEED_LIMIT = 1.0e3    # |V| [m/s]
+#: Under FOC a stator current |i_s| beyond this multiple of ``supply.i_max`` stops the run: the controller
+#: limits its reference to i_max, a working loop overshoots it by a few per cent, and an inverter's
+#: overcurrent (desaturation) protection trips its switches at about 2-3x their rated current (cited from
+#: knowledge of IGBT gate-driver practice, not checked), so no real drive would still run there.
+OVERCURRENT_FACTOR = 3.0
 #: The bounds of the 16 states of ``models.timeseries.STATES``, in that order.
 STATE_LIMITS = np.array([ANGLE_LIMIT] * 4 + [OMEGA_LIMIT] * 4 + [CURRENT_LIMIT] * 4 + [TORQUE_LIMIT] * 2
                         + [np.inf, SPEED_LIMIT])
@@ -34,6 +39,19 @@ def first_bad_row(states, relaxed):
     i = int(rows[0])
     j = cols[int(np.argmax(bad[i]))]
     return i, STATES[j], float(states[i, j])
+
+
+def overcurrent_row(i_s_alpha, i_s_beta, i_max):
+    """The first row where |i_s| exceeds ``OVERCURRENT_FACTOR`` × ``i_max`` [A], or None."""
+    bad = np.nonzero(np.hypot(i_s_alpha, i_s_beta) > OVERCURRENT_FACTOR * i_max)[0]
+    return int(bad[0]) if bad.size else None
+
+
+def overcurrent_message(t, i_s, i_max):
+    """Why a run stopped at its overcurrent trip (``OVERCURRENT_FACTOR``)."""
+    return (f"|i_s| = {i_s:.4g} A at t = {t:.6g} s exceeds {OVERCURRENT_FACTOR:g} x supply.i_max = "
+            f"{OVERCURRENT_FACTOR * i_max:.4g} A (the inverter's overcurrent trip): the current loop or the drive is "
+            f"unstable (see the sampled map: wheelset-drive stability)")
 
 
 class SimulationDiverged(RuntimeError):
@@ -97,13 +115,12 @@ class SimulationResult:
 
     def keep_physical_rows(self, energy_at):
         """Cut the series to the rows before the first non-finite or unphysical state of any drive (a
-        diverged run keeps what is physical), with the energies and the step count of the last row kept;
+        diverged run keeps what is physical), or under FOC after its first row beyond the overcurrent trip, with the energies and the step count of the last row kept;
         ``energy_at(k, row)``: drive k's ∫p_el dt [J] at ``row`` of the series as it was."""
         ts = self.timeseries
         names = ts.drive_names
         drives = [(ts.drive(n), p) for n, p in zip(names, self.params.axles)] if names else [(ts, self.params)]
-        keep = min(len(ts) if bad is None else bad[0] for bad in
-                   (first_bad_row(d.states(), p.track.relaxation_length > 0) for d, p in drives))
+        keep = min(_rows_to_keep(d, p) for d, p in drives)
         if keep < len(ts):
             self.timeseries = ts = ts.rows(keep)
             energies = tuple(energy_at(k, keep - 1) if keep else 0.0 for k in range(len(drives)))
@@ -117,6 +134,15 @@ class SimulationResult:
         self.status = "diverged"
         self.message = f"{why}; {len(ts)} rows up to t = {ts.t[-1] if len(ts) else 0.0:.6g} s are kept"
         return SimulationDiverged(self.message, self)
+
+
+def _rows_to_keep(ts, params):
+    """The rows of one drive's series ``ts`` before its first unphysical state, or up to its first row beyond
+    the overcurrent trip under FOC (:func:`overcurrent_row`)."""
+    bad = first_bad_row(ts.states(), params.track.relaxation_length > 0)
+    keep = len(ts) if bad is None else bad[0]
+    trip = overcurrent_row(ts["i_s_alpha"][:keep], ts["i_s_beta"][:keep], params.supply.i_max) if params.foc else None
+    return keep if trip is None else trip + 1
 
 
 def drive_figures(ts: TimeSeries) -> dict:
