@@ -17,7 +17,7 @@ from .steady_state import NoOperatingPoint
 
 def cmd_simulate(args) -> int:
     from .checks import check_run
-    from .simulate import SimulationDiverged, simulate
+    from .simulate import SimulationDiverged, SimulationInterrupted, simulate
     from .vehicle import load_drive_or_vehicle
     overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
     params = load_drive_or_vehicle(args.config, overrides)
@@ -35,6 +35,11 @@ def cmd_simulate(args) -> int:
         write_run(out_dir, exc.result)  # the folder was new, empty or --force: no complete result is replaced
         print(f"error: {exc}\npartial results written to {out_dir}/", file=sys.stderr)
         return 1
+    except SimulationInterrupted as exc:  # Ctrl-C: the rows so far, summary.json marked "interrupted"
+        write_run(out_dir, exc.result)
+        print(f"\nwheelset-drive: {exc}: written to {out_dir}/ (summary.json status \"interrupted\"); a run does "
+              f"not resume: rerun it with --force to replace this partial result", file=sys.stderr)
+        return 130
     write_run(out_dir, result)
     written = "timeseries.csv, config.toml, summary.json"
     if not args.no_plot and "timeseries_file" not in result.extra and not result.timeseries.drive_names:
@@ -502,9 +507,19 @@ def main(argv=None) -> int:
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\nwheelset-drive: interrupted; everything finished so far is saved (a sweep resumes when "
-              "rerun with the same arguments)", file=sys.stderr)
+        print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(args.command, INTERRUPTED[None])}", file=sys.stderr)
         return 130
+
+
+#: What each command keeps when Ctrl-C stops it (``simulate`` says it itself, with the time reached).
+INTERRUPTED = {
+    "sweep": "each finished variant is saved under the output folder's variants/ and in sweep.csv; rerun the "
+             "same command to resume (only the missing variants run)",
+    "paper": "each finished variant is saved under the output folder's variants/; the tables, figures and "
+             "report are not written, and paper does not resume: rerun it with --force",
+    None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "
+          "folder was created)",
+}
 
 
 def run() -> None:

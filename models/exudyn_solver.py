@@ -15,7 +15,7 @@ import exudyn as exu
 from .exudyn_drive import (add_drive, add_vehicle_mass, sensor_data, sensor_states, settings_for,
                            timeseries_from_sensors)
 from .exudyn_drive.motor import MotorStateDiverged
-from .results import Progress, SimulationResult, first_bad_row, overcurrent_message, overcurrent_row, run_steps
+from .results import CtrlC, Progress, SimulationResult, first_bad_row, overcurrent_message, overcurrent_row, run_steps
 
 # ----------------------------------------------------------------------------------------------
 # Solvers
@@ -71,6 +71,7 @@ class PiecewiseRun:
     data: list
     failure: str | None
     wall_time: float
+    interrupted: bool = False  # Ctrl-C: stopped after the last piece (``models.results.CtrlC``)
 
 
 def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, named=False) -> PiecewiseRun:
@@ -86,33 +87,41 @@ def solve_in_pieces(mbs, drives, solver, n_steps, stride, h, progress=None, name
     failure = None
     done = 0
     t0 = time.perf_counter()
-    while done < n_steps and failure is None:
-        n = min(chunk, n_steps - done)
-        failure = solve_piece(mbs, ss, solver_type, done, n, h)
-        data = [sensor_data(mbs, d) for d in drives]
-        if pieces:  # each piece starts with the previous one's last row
-            data = [{k: v[1:] for k, v in d.items()} for d in data]
-        pieces.append(data)
-        done += n
-        if progress is not None:
-            progress.update(done)
-        for d, piece in zip(drives, data):
-            if failure is not None:
-                break
-            _, t_piece, states = sensor_states(piece, d.params)
-            bad = first_bad_row(states, d.params.track.relaxation_length > 0)
-            if bad is not None:
-                failure = ((f"{d.name}: " if named else "")
-                           + f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s")
-            trip = overcurrent_row(states[:, 8], states[:, 9], d.params.supply.i_max) if d.params.foc else None
-            if trip is not None and (bad is None or trip < bad[0]):  # the inverter's overcurrent trip
-                i_s = float(np.hypot(states[trip, 8], states[trip, 9]))
-                failure = ((f"{d.name}: " if named else "")
-                           + overcurrent_message(t_piece[trip], i_s, d.params.supply.i_max))
+    with CtrlC() as stop:
+        while done < n_steps and failure is None and not stop.hit:
+            done, failure = _piece(mbs, ss, solver_type, drives, pieces, done, min(chunk, n_steps - done), h,
+                                   progress, named)
     wall = time.perf_counter() - t0
     merged = [{key: np.concatenate([pc[k][key] for pc in pieces if len(pc[k][key])], axis=0) for key in pieces[0][k]}
               for k in range(len(drives))]
-    return PiecewiseRun(merged, failure, wall)
+    return PiecewiseRun(merged, failure, wall, stop.hit and failure is None and done < n_steps)
+
+
+def _piece(mbs, ss, solver_type, drives, pieces, done, n, h, progress, named):
+    """One piece of :func:`solve_in_pieces`: solved, its sensor rows appended to ``pieces``, checked; returns
+    (steps done, the failure or None)."""
+    failure = solve_piece(mbs, ss, solver_type, done, n, h)
+    data = [sensor_data(mbs, d) for d in drives]
+    if pieces:  # each piece starts with the previous one's last row
+        data = [{k: v[1:] for k, v in d.items()} for d in data]
+    pieces.append(data)
+    done += n
+    if progress is not None:
+        progress.update(done)
+    for d, piece in zip(drives, data):
+        if failure is not None:
+            break
+        _, t_piece, states = sensor_states(piece, d.params)
+        bad = first_bad_row(states, d.params.track.relaxation_length > 0)
+        if bad is not None:
+            failure = ((f"{d.name}: " if named else "")
+                       + f"{bad[1]} = {bad[2]!r} left the physical range at t = {t_piece[bad[0]]:.6g} s")
+        trip = overcurrent_row(states[:, 8], states[:, 9], d.params.supply.i_max) if d.params.foc else None
+        if trip is not None and (bad is None or trip < bad[0]):  # the inverter's overcurrent trip
+            i_s = float(np.hypot(states[trip, 8], states[trip, 9]))
+            failure = ((f"{d.name}: " if named else "")
+                       + overcurrent_message(t_piece[trip], i_s, d.params.supply.i_max))
+    return done, failure
 
 
 def implicit_jump_hint(params, ts):
@@ -147,6 +156,9 @@ def simulate(params, solver="exudyn-rk4", progress=True, creep_function="symboli
     bar.close()
     ts, E_el = timeseries_from_sensors(mbs, items, params, run.data[0])
     result = SimulationResult(params, ts, solver, n_steps, run.wall_time, E_el)
+    if run.interrupted:
+        result.steps = int(round(ts.t[-1] / params.simulation.h)) if len(ts) else 0
+        raise result.interrupted(solver)
     if run.failure is None:
         return result
     result.keep_physical_rows(lambda k, row: float(run.data[k]["motor"][row, 5]))

@@ -31,7 +31,7 @@ from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, mod
 from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_state as _initial_state
-from .results import Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row, run_steps
+from .results import CtrlC, Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row, run_steps
 from .timeseries import STATES, derived_columns
 
 
@@ -111,20 +111,23 @@ def simulate(params, progress=True, stream_to=None):
     kernel(y.copy(), 0.0, sim.h, 0, 0, stride, out, 0, *args)  # load the compiled kernel first
     t0 = time.perf_counter()
     done, rows, status = 0, 1, 0
-    while done < n_steps:
-        n = min(chunk, n_steps - done)
-        status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, out, rows, args)
-        done += did
-        rows += wrote
-        bar.update(done)
-        if status:
-            break
+    with CtrlC() as stop:
+        while done < n_steps and not stop.hit:
+            n = min(chunk, n_steps - done)
+            status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, out, rows, args)
+            done += did
+            rows += wrote
+            bar.update(done)
+            if status:
+                break
     wall = time.perf_counter() - t0
     bar.close()
     t = np.arange(rows) * (stride * sim.h)
     result = SimulationResult(params, _series(params, t, out[:rows]), "reference", done, wall, float(y[N_STATES]))
     if status:
         _diverged(result, status, done, rows, t[-1], y, sim)
+    if stop.hit:
+        raise result.interrupted("reference")
     return result
 
 
@@ -247,7 +250,7 @@ def _simulate_streamed(params, progress, path):
     tail = []
     pending = 1  # rows in buf not yet written (row 0: the initial state)
     dt_row = stride * sim.h
-    with open(path, "w", encoding="utf-8", newline="") as fh:
+    with open(path, "w", encoding="utf-8", newline="") as fh, CtrlC() as stop:
         fh.write(",".join(COLUMNS) + "\n")
         while True:
             if pending:
@@ -260,7 +263,7 @@ def _simulate_streamed(params, progress, path):
                     kept -= len(tail.pop(0))
                 rows += pending
                 pending = 0
-            if done >= n_steps or status:
+            if done >= n_steps or status or stop.hit:
                 break
             n = min(chunk, n_steps - done)
             status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, buf, 0, args)
@@ -275,4 +278,6 @@ def _simulate_streamed(params, progress, path):
                          "summary_window_s": float(data[-1, 0] - data[0, 0])})
     if status:
         _diverged(result, status, done, rows, float(data[-1, 0]), y, sim)
+    if stop.hit:
+        raise result.interrupted("reference")
     return result

@@ -62,6 +62,40 @@ class SimulationDiverged(RuntimeError):
         self.result = result
 
 
+class SimulationInterrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C between two of its pieces. ``result`` holds everything computed up to then,
+    marked ``status = "interrupted"``. A KeyboardInterrupt: a caller that does not know it still stops."""
+
+    def __init__(self, message, result):
+        super().__init__(message)
+        self.result = result
+
+
+class CtrlC:
+    """Within ``with CtrlC() as stop:`` a Ctrl-C (SIGINT) only sets ``stop.hit``, for the solver to stop at its
+    next piece, keeping its state consistent (an exception in a compiled kernel or in a callback from
+    Exudyn's C++ could not be caught there). Outside the main thread, or under another handler, it does
+    nothing and ``hit`` stays False."""
+
+    def __enter__(self):
+        import signal
+        import threading
+        self.hit, self._old = False, None
+        if threading.current_thread() is threading.main_thread() \
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def _handler(self, signum, frame):
+        self.hit = True
+
+    def __exit__(self, *exc):
+        import signal
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        return False
+
+
 @dataclass
 class SimulationResult:
     """A run's time series plus the figures no column holds: of one drive (``params`` a ``DriveParameters``)
@@ -127,6 +161,14 @@ class SimulationResult:
             self.E_el = sum(energies)
             self.E_el_drives = energies if names else ()
         self.steps = int(round(ts.t[-1] / self.params.simulation.h)) if len(ts) else 0
+
+    def interrupted(self, solver) -> SimulationInterrupted:
+        """This result marked interrupted (Ctrl-C), with the rows kept, in the exception to raise."""
+        ts = self.timeseries
+        self.status = "interrupted"
+        self.message = (f"{solver} run interrupted (Ctrl-C) at t = {ts.t[-1] if len(ts) else 0.0:.6g} s; "
+                        f"{len(ts)} rows are kept")
+        return SimulationInterrupted(self.message, self)
 
     def diverged(self, why) -> SimulationDiverged:
         """This result marked diverged with the message ``why`` and the rows kept, in the exception to raise."""

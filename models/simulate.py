@@ -4,10 +4,10 @@ from __future__ import annotations
 import os
 
 from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
-from .results import Progress, SimulationDiverged, SimulationResult
+from .results import Progress, SimulationDiverged, SimulationInterrupted, SimulationResult
 from .vehicle import VehicleParameters, simulate_vehicle
 
-__all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
+__all__ = ["simulate", "SimulationResult", "SimulationDiverged", "SimulationInterrupted", "Progress"]
 
 
 def _check_damping(params):
@@ -34,7 +34,9 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     its name). ``timeseries_path``: where the time series will be written; a reference run of one drive too
     large for memory streams its rows there as it goes (``result.extra["timeseries_file"]``).
 
-    Raises :class:`SimulationDiverged` (with the partial result) if the run leaves the physical range.
+    Raises :class:`SimulationDiverged` (with the partial result) if the run leaves the physical range or, under
+    FOC, its current passes the overcurrent trip (``models.results.OVERCURRENT_FACTOR`` × i_max), and
+    :class:`SimulationInterrupted` (a ``KeyboardInterrupt``, with the partial result) on Ctrl-C.
     """
     from pathlib import Path
 
@@ -66,7 +68,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     try:
         result = (_simulate_drive(params, solver, progress, stream_to) if is_drive else
                   simulate_vehicle(params, solver, progress))
-    except SimulationDiverged as exc:
+    except (SimulationDiverged, SimulationInterrupted) as exc:
         exc.result.extra.update(flags)
         raise
     result.extra.update(flags)

@@ -626,6 +626,9 @@ def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=F
     ts, energies = vehicle_timeseries(mbs, items, run.data)
     result = SimulationResult(vehicle, ts, solver, n_steps, run.wall_time, sum(energies),
                               E_el_drives=tuple(energies))
+    if run.interrupted:  # Ctrl-C: the rows so far
+        result.steps = int(round(ts.t[-1] / h)) if len(ts) else 0
+        raise result.interrupted(solver)
     if run.failure is None:
         return result
     hint = (" (with exudyn-implicit use track.creep_regularization > 0 or a Polach law: Newton cannot pass the "

@@ -116,6 +116,16 @@ def worker_init(parent_pid):
     if os.getppid() != parent_pid:  # the parent died before the signal was armed
         os._exit(1)
     _watch_parent(parent_pid)
+    # Ctrl-C reaches the whole process group: the parent decides (it saves what finished and ends the pool)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def end_pool(pool):
+    """On Ctrl-C: drop the tasks not started and end the workers (they ignore SIGINT, ``worker_init``), so
+    that leaving the pool does not wait for the running tasks."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    for child in multiprocessing.active_children():
+        child.terminate()
 
 
 def run_parallel(function, tasks, jobs, finish, died):
@@ -136,13 +146,17 @@ def run_parallel(function, tasks, jobs, finish, died):
     init = dict(mp_context=ctx, initializer=worker_init, initargs=(os.getpid(),))
     with ProcessPoolExecutor(max_workers=jobs, **init) as pool:
         futures = {pool.submit(function, *task): task for task in tasks}
-        for fut in as_completed(futures):
-            try:
-                result = fut.result()
-            except BrokenProcessPool:
-                leftover.append(futures[fut])
-                continue
-            finish(result)
+        try:
+            for fut in as_completed(futures):
+                try:
+                    result = fut.result()
+                except BrokenProcessPool:
+                    leftover.append(futures[fut])
+                    continue
+                finish(result)
+        except KeyboardInterrupt:
+            end_pool(pool)
+            raise
     for task in leftover:  # isolated: one process per task
         with ProcessPoolExecutor(max_workers=1, **init) as pool:
             try:
