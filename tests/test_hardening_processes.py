@@ -113,3 +113,57 @@ def test_sweep_csv_is_current_after_every_finished_variant_and_after_ctrl_c(tmp_
         sw.run_sweep(SHORT, SPECS, out, "reference", jobs=1, progress=False, batch=False)
     assert seen == [0, 1, 2]
     assert [r["status"] for r in sw.sweep_summary(out)] == ["ok", "ok", "pending"]
+
+
+def _ctrl_c(tmp_path, args, marker):
+    """Run the CLI ``args`` in its own process group, wait for ``marker`` on stderr (hang guard: 120 s), send
+    SIGINT to the whole group as a terminal's Ctrl-C does, and return (rc, stderr, the output folder, the
+    process's children alive at the signal)."""
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "models.cli", *args, "--out", str(out)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    err, kids = "", []
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            line = proc.stderr.readline()
+            err += line
+            if not line or marker in line:
+                break
+        assert marker in err, f"never saw {marker!r}: {err[-2000:]}"
+        kids = children(proc.pid)
+        os.killpg(proc.pid, signal.SIGINT)
+        err += proc.communicate(timeout=60)[1]
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    return proc.returncode, err, out, kids
+
+
+@pytest.mark.parametrize("solver", ["reference", "exudyn-rk4"])
+def test_ctrl_c_of_simulate_keeps_the_rows_so_far(tmp_path, solver):
+    import json
+    rc, err, out, _ = _ctrl_c(tmp_path, ["simulate", "runs/base.toml", "--solver", solver, "--no-plot",
+                                         "--set", "simulation.t_end=200"], f"{solver} [")
+    assert rc == 130, err
+    assert "Traceback" not in err and "does not resume" in err, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and 0 < summary["t_end_s"] < 200
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    t_last = float(rows[-1].split(",")[0])
+    assert t_last == pytest.approx(summary["t_end_s"]) and f"t = {t_last:.6g} s" in err
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_ctrl_c_of_paper_keeps_the_finished_variants_and_ends_its_workers(tmp_path):
+    rc, err, out, kids = _ctrl_c(tmp_path, ["paper", "--jobs", "2", "--solver", "reference"], "paper [")
+    assert rc == 130, err
+    assert "Traceback" not in err and "paper does not resume" in err and "resumes" not in err, err
+    done = [d for d in (out / "variants").iterdir() if (d / "summary.json").exists()]
+    assert done, "no finished variant kept"
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and any(alive(k) for k in kids):
+        time.sleep(0.05)
+    assert not any(alive(k) for k in kids)
