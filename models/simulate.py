@@ -21,6 +21,21 @@ def _check_damping(params):
         raise ConfigError(str(exc)) from None
 
 
+def _check_current_loops(vehicle):
+    """Each FOC drive of a vehicle with an unstable sampled current loop is refused, named (alike drives once)."""
+    from .steady_state_sampled import check_current_loop
+    seen = set()
+    for name, p in zip(vehicle.axle_names, vehicle.axles):
+        key = p.to_toml()
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            check_current_loop(p)
+        except ValueError as exc:
+            raise ConfigError(f"{name}: {exc}") from None
+
+
 def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
              allow_large: bool = False, timeseries_path=None) -> SimulationResult:
     """Run ``params`` with ``solver`` (default ``params.simulation.solver``): one drive (a ``DriveParameters``)
@@ -65,6 +80,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     else:
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags
                  for name, p in zip(params.axle_names, params.axles)}
+        _check_current_loops(params)
     try:
         result = (_simulate_drive(params, solver, progress, stream_to) if is_drive else
                   simulate_vehicle(params, solver, progress))

@@ -153,10 +153,27 @@ def simulate(vehicle, progress=False):
     energies = tuple(float(out[-1, DRIVE_BLOCK * k + 14]) for k in range(n))  # ∫p_el dt of each drive [J]
     result = SimulationResult(vehicle, _series(vehicle, out), "reference", done, wall, sum(energies),
                               E_el_drives=energies)
-    if status:
+    trip = _overcurrent(vehicle, result.timeseries)
+    if status or trip:
         result.keep_physical_rows(lambda k, row: float(out[row, DRIVE_BLOCK * k + 14]))
+        if trip and (not status or trip[0] < done * sim.h):
+            raise result.diverged(f"reference vehicle run stopped: {trip[1]}")
         raise result.diverged(f"reference vehicle run diverged: state {status - 1} not finite after {done} steps")
     return result
+
+
+def _overcurrent(vehicle, ts):
+    """(t, why) of the first row where a FOC drive's |i_s| passes the overcurrent trip
+    (``models.results.OVERCURRENT_FACTOR``), or None. The kernel runs in one call, so the run is cut there."""
+    from .results import overcurrent_message, overcurrent_row
+    first = None
+    for name, p in zip(vehicle.axle_names, vehicle.axles):
+        d = ts.drive(name)
+        row = overcurrent_row(d["i_s_alpha"], d["i_s_beta"], p.supply.i_max) if p.foc else None
+        if row is not None and (first is None or d.t[row] < first[0]):
+            i_s = float(np.hypot(d["i_s_alpha"][row], d["i_s_beta"][row]))
+            first = (float(d.t[row]), f"{name}: {overcurrent_message(float(d.t[row]), i_s, p.supply.i_max)}")
+    return first
 
 
 def _series(vehicle, out):
