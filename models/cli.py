@@ -17,16 +17,20 @@ from .steady_state import NoOperatingPoint
 
 def cmd_simulate(args) -> int:
     from .checks import check_run
-    from .simulate import SimulationDiverged, SimulationInterrupted, simulate
+    from .simulate import SimulationDiverged, SimulationInterrupted, check_sampled_drive, simulate
     from .vehicle import load_drive_or_vehicle
     overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
     params = load_drive_or_vehicle(args.config, overrides)
     drives = getattr(params, "axles", (params,))
     out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result
-    for p in drives:  # refusals before mkdir (a vehicle's series is not streamed)
+    for k, p in enumerate(drives):  # refusals before mkdir (a vehicle's series is not streamed)
         check_run(p, params.simulation.solver, allow_large=args.allow_large,
                   stream_dir=out_dir if p is params else None, emit=False)
+        try:  # an unstable sampled current loop (cached: simulate checks it again)
+            check_sampled_drive(p)
+        except ConfigError as exc:
+            raise ConfigError(f"{params.axle_names[k]}: {exc}" if p is not params else str(exc)) from None
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
         result = simulate(params, progress=not args.quiet, allow_large=args.allow_large,
@@ -195,6 +199,12 @@ def cmd_stability(args) -> int:
         print(f"axle mode: growth {axle.growth_rate:.4g} 1/s"
               + ("" if math.isnan(axle.creep_growth_rate) else
                  f", of which the creep slope gives {axle.creep_growth_rate:.4g} 1/s"))
+    if params.foc:  # the check every FOC run passes first (docs/foc.md)
+        from .steady_state_sampled import current_loop_growth
+        lam = current_loop_growth(params)
+        if lam is not None:
+            print(f"current loop (wheels held): fastest mode {abs(lam.imag) / (2 * math.pi):.1f} Hz, growth "
+                  f"{lam.real:.4g} 1/s" + ("  UNSTABLE: simulate refuses this run" if lam.real > 0 else ""))
     written = ["operating_point.json", "eigenvalues.csv"]
     if axes:
         t0 = time.perf_counter()

@@ -7,10 +7,10 @@ from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
 from .results import Progress, SimulationDiverged, SimulationInterrupted, SimulationResult
 from .vehicle import VehicleParameters, simulate_vehicle
 
-__all__ = ["simulate", "SimulationResult", "SimulationDiverged", "SimulationInterrupted", "Progress"]
+__all__ = ["simulate", "check_sampled_drive", "SimulationResult", "SimulationDiverged", "SimulationInterrupted", "Progress"]
 
 
-def _check_damping(params):
+def check_sampled_drive(params):
     """An unstable sampled current loop, and an active damper that destabilises the sampled drive, are refused
     (``models.steady_state_sampled``)."""
     from .steady_state_sampled import check_active_damping, check_current_loop
@@ -75,7 +75,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     if is_drive:
         path = Path(timeseries_path) if timeseries_path is not None else None
         check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
-        _check_damping(params)
+        check_sampled_drive(params)
         flags, stream_to = check.summary_flags, path if check.stream else None
     else:
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags

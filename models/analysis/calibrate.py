@@ -25,6 +25,7 @@ from __future__ import annotations
 import itertools
 import math
 import multiprocessing
+import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -139,7 +140,7 @@ def grid_points():
 
 def calibrate(base, jobs=None, progress=True):
     """Evaluate the whole grid; returns candidates sorted best first (phenomenon kept, lowest residual)."""
-    from .study import StudyProgress, default_jobs
+    from .study import StudyProgress, default_jobs, end_pool, worker_init
     points = list(grid_points())
     bar = StudyProgress("calibrate", len(points), enabled=progress)
     out = []
@@ -152,11 +153,16 @@ def calibrate(base, jobs=None, progress=True):
             bar.step(c)
     else:
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            for fut in as_completed([pool.submit(_evaluate, t) for t in tasks]):
-                c = fut.result()
-                out.append(c)
-                bar.step(c)
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=worker_init,
+                                 initargs=(os.getpid(),)) as pool:  # workers leave Ctrl-C to this process
+            try:
+                for fut in as_completed([pool.submit(_evaluate, t) for t in tasks]):
+                    c = fut.result()
+                    out.append(c)
+                    bar.step(c)
+            except KeyboardInterrupt:
+                end_pool(pool)
+                raise
     out.sort(key=lambda c: (not c.ok, not c.phenomenon, c.residual if math.isfinite(c.residual) else math.inf))
     return out
 
