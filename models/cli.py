@@ -517,7 +517,9 @@ def main(argv=None) -> int:
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(args.command, INTERRUPTED[None])}", file=sys.stderr)
+        key = args.command + (" --matrix" if getattr(args, "matrix", False) else
+                              " --axle-load" if getattr(args, "axle_load", False) else "")
+        print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(key, INTERRUPTED[None])}", file=sys.stderr)
         return 130
 
 
@@ -527,6 +529,8 @@ INTERRUPTED = {
              "same command to resume (only the missing variants run)",
     "paper": "each finished variant is saved under the output folder's variants/; the tables, figures and "
              "report are not written, and paper does not resume: rerun it with --force",
+    "paper --matrix": "each model variant's finished paper variants are saved under its folder's variants/; the "
+                      "matrix is not written, and it does not resume: rerun it with --force",
     None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "
           "folder was created)",
 }
