@@ -291,6 +291,11 @@ def run_sweep(base, param_specs, out_dir, solver, jobs=None, keep_timeseries=Fal
             probe_scheduler(scheduler)  # before the folder is touched
         return _run_checked(base, param_specs, out_dir, solver, jobs, keep_timeseries, scheduler, dask_local,
                             progress, force, table, unique, batches, checks, pool)
+    except KeyboardInterrupt:  # the workers ignore Ctrl-C: end them rather than wait for their batches
+        if pool is not None:
+            from .study import end_pool
+            end_pool(pool)
+        raise
     finally:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
