@@ -167,3 +167,18 @@ def test_ctrl_c_of_paper_keeps_the_finished_variants_and_ends_its_workers(tmp_pa
     while time.monotonic() < deadline and any(alive(k) for k in kids):
         time.sleep(0.05)
     assert not any(alive(k) for k in kids)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_ctrl_c_of_a_sweep_says_it_resumes_and_keeps_what_finished(tmp_path):
+    args = ["sweep", "runs/base.toml", "--jobs", "2", "--solver", "exudyn-rk4", "--set", "simulation.t_end=2",
+            "--param", "c2=40,45,50,55,60,65,70,75,80"]
+    rc, err, out, kids = _ctrl_c(tmp_path, args, "sweep [")
+    assert rc == 130, err
+    assert "Traceback" not in err and "resume" in err, err
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and any(alive(k) for k in kids):
+        time.sleep(0.05)
+    assert not any(alive(k) for k in kids)
+    done = sum(r["status"] == "ok" for r in sw.sweep_summary(out))
+    assert 1 <= done < 9
