@@ -31,7 +31,8 @@ from .drivetrain import matrices  # noqa: F401  (re-exported: models.energy, mod
 from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_state as _initial_state
-from .results import CtrlC, Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row, run_steps
+from .results import (CtrlC, Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row,
+                      run_steps)
 from .timeseries import STATES, derived_columns
 
 

@@ -7,7 +7,8 @@ from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
 from .results import Progress, SimulationDiverged, SimulationInterrupted, SimulationResult
 from .vehicle import VehicleParameters, simulate_vehicle
 
-__all__ = ["simulate", "check_sampled_drive", "SimulationResult", "SimulationDiverged", "SimulationInterrupted", "Progress"]
+__all__ = ["simulate", "check_sampled_drive", "SimulationResult", "SimulationDiverged", "SimulationInterrupted",
+           "Progress"]
 
 
 def check_sampled_drive(params):

@@ -382,8 +382,8 @@ def check_current_loop(params):
     """Refuse a FOC run whose sampled current loop is unstable: a mode of :func:`current_loop_growth` (the exact
     one-period map, delay and zero-order hold, the wheels held) that grows. Such a loop drives the currents
     to kA within tens of ms. The modes the creep slope excites (the self-excited axle mode) need the wheels:
-    they are not part of it and are never refused. Raises ``ValueError`` naming T_s, alpha_c, the mode and the largest stable alpha_c measured
-    on the map at this T_s; returns the fastest mode's growth rate [1/s] (None: nothing to check)."""
+    they are not part of it and are never refused. Raises ``ValueError`` naming T_s, alpha_c, the mode and
+    the largest stable alpha_c (or T_s) measured on the map; returns the fastest mode's growth rate [1/s] (None: nothing to check)."""
     if not params.foc:
         return None
     lam = current_loop_growth(params)
