@@ -150,7 +150,8 @@ class SimulationResult:
     def keep_physical_rows(self, energy_at):
         """Cut the series to the rows before the first non-finite or unphysical state of any drive (a
         diverged run keeps what is physical), or under FOC after its first row beyond the overcurrent trip,
-        with the energies and the step count of the last row kept; ``energy_at(k, row)``: drive k's ∫p_el dt [J] at ``row`` of the series as it was."""
+        with the energies and the step count of the last row kept; ``energy_at(k, row)``: drive k's ∫p_el dt
+        [J] at ``row`` of the series as it was."""
         ts = self.timeseries
         names = ts.drive_names
         drives = [(ts.drive(n), p) for n, p in zip(names, self.params.axles)] if names else [(ts, self.params)]
