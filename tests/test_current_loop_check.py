@@ -62,3 +62,17 @@ def test_self_excited_axle_mode_is_not_refused():
     assert check_current_loop(p) < 0
     ts = simulate(p, "reference", progress=False).timeseries
     assert np.max(np.hypot(ts["i_s_alpha"], ts["i_s_beta"])) < p.supply.i_max
+
+
+def test_vehicle_refused_and_its_reference_run_cut_at_the_trip():
+    from models import vehicle_reference
+    from models.vehicle import load_vehicle_config
+    v = load_vehicle_config("runs/locomotive_bobo.toml", UNSTABLE)
+    with pytest.raises(ConfigError, match="axle1: supply.T_s = 0.01 s"):
+        simulate(v, "reference", progress=False)
+    with pytest.raises(SimulationDiverged, match="overcurrent trip") as exc:
+        vehicle_reference.simulate(v)
+    ts = exc.value.result.timeseries
+    limit = OVERCURRENT_FACTOR * v.axles[0].supply.i_max
+    worst = np.max([np.hypot(ts.drive(n)["i_s_alpha"], ts.drive(n)["i_s_beta"]) for n in ts.drive_names], axis=0)
+    assert worst[-1] > limit and np.all(worst[:-1] <= limit)
