@@ -538,7 +538,12 @@ INTERRUPTED = {
 
 def run() -> None:
     """The ``wheelset-drive`` console script."""
-    sys.exit(main())
+    code = main()
+    if code == 130:  # Ctrl-C: all that is kept is written; leave without the interpreter's exit hooks, where a
+        sys.stdout.flush()  # process pool's manager thread can wait forever on a worker ended mid-reply
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(code)
 
 
 if __name__ == "__main__":
