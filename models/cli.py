@@ -17,16 +17,20 @@ from .steady_state import NoOperatingPoint
 
 def cmd_simulate(args) -> int:
     from .checks import check_run
-    from .simulate import SimulationDiverged, simulate
+    from .simulate import SimulationDiverged, SimulationInterrupted, check_sampled_drive, simulate
     from .vehicle import load_drive_or_vehicle
     overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
     params = load_drive_or_vehicle(args.config, overrides)
     drives = getattr(params, "axles", (params,))
     out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result
-    for p in drives:  # refusals before mkdir (a vehicle's series is not streamed)
+    for k, p in enumerate(drives):  # refusals before mkdir (a vehicle's series is not streamed)
         check_run(p, params.simulation.solver, allow_large=args.allow_large,
                   stream_dir=out_dir if p is params else None, emit=False)
+        try:  # an unstable sampled current loop (cached: simulate checks it again)
+            check_sampled_drive(p)
+        except ConfigError as exc:
+            raise ConfigError(f"{params.axle_names[k]}: {exc}" if p is not params else str(exc)) from None
     out_dir.mkdir(parents=True, exist_ok=True)
     if not hasattr(params, "axles"):  # an active damper to be commissioned to this drive (control.damping_commissioning)
         from .analysis.damper_commissioning import commissioned
@@ -38,6 +42,11 @@ def cmd_simulate(args) -> int:
         write_run(out_dir, exc.result)  # the folder was new, empty or --force: no complete result is replaced
         print(f"error: {exc}\npartial results written to {out_dir}/", file=sys.stderr)
         return 1
+    except SimulationInterrupted as exc:  # Ctrl-C: the rows so far, summary.json marked "interrupted"
+        write_run(out_dir, exc.result)
+        print(f"\nwheelset-drive: {exc}: written to {out_dir}/ (summary.json status \"interrupted\"); a run does "
+              f"not resume: rerun it with --force to replace this partial result", file=sys.stderr)
+        return 130
     write_run(out_dir, result)
     written = "timeseries.csv, config.toml, summary.json" + (", exudyn.log" if result.solver_log is not None else "")
     if not args.no_plot and "timeseries_file" not in result.extra:
@@ -193,6 +202,12 @@ def cmd_stability(args) -> int:
         print(f"axle mode: growth {axle.growth_rate:.4g} 1/s"
               + ("" if math.isnan(axle.creep_growth_rate) else
                  f", of which the creep slope gives {axle.creep_growth_rate:.4g} 1/s"))
+    if params.foc:  # the check every FOC run passes first (docs/foc.md)
+        from .steady_state_sampled import current_loop_growth
+        lam = current_loop_growth(params)
+        if lam is not None:
+            print(f"current loop (wheels held): fastest mode {abs(lam.imag) / (2 * math.pi):.1f} Hz, growth "
+                  f"{lam.real:.4g} 1/s" + ("  UNSTABLE: simulate refuses this run" if lam.real > 0 else ""))
     written = ["operating_point.json", "eigenvalues.csv"]
     if axes:
         t0 = time.perf_counter()
@@ -507,14 +522,33 @@ def main(argv=None) -> int:
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\nwheelset-drive: interrupted; everything finished so far is saved (a sweep resumes when "
-              "rerun with the same arguments)", file=sys.stderr)
+        key = args.command + (" --matrix" if getattr(args, "matrix", False) else
+                              " --axle-load" if getattr(args, "axle_load", False) else "")
+        print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(key, INTERRUPTED[None])}", file=sys.stderr)
         return 130
+
+
+#: What each command keeps when Ctrl-C stops it (``simulate`` says it itself, with the time reached).
+INTERRUPTED = {
+    "sweep": "each finished variant is saved under the output folder's variants/ and in sweep.csv; rerun the "
+             "same command to resume (only the missing variants run)",
+    "paper": "each finished variant is saved under the output folder's variants/; the tables, figures and "
+             "report are not written, and paper does not resume: rerun it with --force",
+    "paper --matrix": "each model variant's finished paper variants are saved under its folder's variants/; the "
+                      "matrix is not written, and it does not resume: rerun it with --force",
+    None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "
+          "folder was created)",
+}
 
 
 def run() -> None:
     """The ``wheelset-drive`` console script."""
-    sys.exit(main())
+    code = main()
+    if code == 130:  # Ctrl-C: all that is kept is written; leave without the interpreter's exit hooks, where a
+        sys.stdout.flush()  # process pool's manager thread can wait forever on a worker ended mid-reply
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(code)
 
 
 if __name__ == "__main__":

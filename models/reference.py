@@ -33,7 +33,8 @@ from .gear_mesh import GEAR_STATES
 from .kernels import N_GEAR, N_OUT, N_STATES, FocControl, combination, drive_plant, kernel, rhs_at
 from .parameters import DriveParameters
 from .initial import controller_initial_state, initial_gear, initial_state as _initial_state
-from .results import Progress, SimulationDiverged, SimulationResult, run_steps
+from .results import (CtrlC, Progress, SimulationDiverged, SimulationResult, overcurrent_message, overcurrent_row,
+                      run_steps)
 from .timeseries import STATES, derived_columns
 
 
@@ -71,6 +72,28 @@ def foc_control(params) -> FocControl:
                       u_dc=float(s.u_dc), f_sw=float(s.f_sw))
 
 
+TRIPPED = -1  # the status of a run stopped by its overcurrent trip (``models.results.OVERCURRENT_FACTOR``)
+
+
+def _advance(kernel, y, h, done, n, stride, out, row0, args):
+    """``kernel`` over ``n`` steps from step ``done``, writing rows from ``row0`` of ``out``: (status, steps,
+    rows). Under FOC a current beyond the trip (``overcurrent_row``) stops it at the first such row: the
+    piece is run again from its start to that row, so that the state, the energy and the rows end there
+    (status ``TRIPPED``)."""
+    ctl = args[1]
+    if ctl is None:
+        return kernel(y, 0.0, h, done, n, stride, out, row0, *args)
+    saved = [a.copy() for a in (y, ctl.fstate, ctl.fout, ctl.tstate, ctl.tout, ctl.hold)]
+    status, did, wrote = kernel(y, 0.0, h, done, n, stride, out, row0, *args)
+    trip = overcurrent_row(out[row0:row0 + wrote, 8], out[row0:row0 + wrote, 9], ctl.cp.i_max)
+    if trip is None:
+        return status, did, wrote
+    for a, b in zip((y, ctl.fstate, ctl.fout, ctl.tstate, ctl.tout, ctl.hold), saved):
+        a[:] = b
+    _, did, wrote = kernel(y, 0.0, h, done, (trip + 1) * stride - done % stride, stride, out, row0, *args)
+    return TRIPPED, did, wrote
+
+
 #: Rows of the time series a streamed run keeps in memory for its summary (the run's tail).
 STREAM_TAIL_ROWS = 1 << 20
 
@@ -96,20 +119,23 @@ def simulate(params, progress=True, stream_to=None):
     bar = Progress("reference", n_steps, enabled=progress)  # after the load: its time is not the run's
     t0 = time.perf_counter()
     done, rows, status = 0, 1, 0
-    while done < n_steps:
-        n = min(chunk, n_steps - done)
-        status, did, wrote = kernel(y, 0.0, sim.h, done, n, stride, out, rows, *args)
-        done += did
-        rows += wrote
-        bar.update(done)
-        if status:
-            break
+    with CtrlC() as stop:
+        while done < n_steps and not stop.hit:
+            n = min(chunk, n_steps - done)
+            status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, out, rows, args)
+            done += did
+            rows += wrote
+            bar.update(done)
+            if status:
+                break
     wall = time.perf_counter() - t0
     bar.close()
     t = np.arange(rows) * (stride * sim.h)
     result = SimulationResult(params, _series(params, t, out[:rows]), "reference", done, wall, float(y[N_STATES]))
     if status:
         _diverged(result, status, done, rows, t[-1], y, sim)
+    if stop.hit:
+        raise result.interrupted("reference")
     return result
 
 
@@ -220,9 +246,13 @@ def _series(params, t, rows):
 
 
 def _diverged(result, status, done, rows, t_last, y, sim):
-    name = (STATES + ("E_el",) + GEAR_STATES)[status - 1]
     t_fail = done * sim.h
     result.status = "diverged"
+    if status == TRIPPED:
+        why = overcurrent_message(t_fail, float(np.hypot(y[8], y[9])), result.params.supply.i_max)
+        result.message = f"reference run stopped: {why}; {rows} rows up to t = {t_last:.6g} s are kept"
+        raise SimulationDiverged(result.message, result)
+    name = (STATES + ("E_el",) + GEAR_STATES)[status - 1]
     result.message = (f"reference run diverged at t = {t_fail:.6g} s: {name} = {y[status - 1]!r} left the "
                       f"physical range; {rows} rows up to t = {t_last:.6g} s are kept")
     raise SimulationDiverged(result.message, result)
@@ -250,7 +280,7 @@ def _simulate_streamed(params, progress, path):
     tail = []
     pending = 1  # rows in buf not yet written (row 0: the initial state)
     dt_row = stride * sim.h
-    with open(path, "w", encoding="utf-8", newline="") as fh:
+    with open(path, "w", encoding="utf-8", newline="") as fh, CtrlC() as stop:
         fh.write(",".join(COLUMNS) + "\n")
         while True:
             if pending:
@@ -263,10 +293,10 @@ def _simulate_streamed(params, progress, path):
                     kept -= len(tail.pop(0))
                 rows += pending
                 pending = 0
-            if done >= n_steps or status:
+            if done >= n_steps or status or stop.hit:
                 break
             n = min(chunk, n_steps - done)
-            status, did, wrote = kernel(y, 0.0, sim.h, done, n, stride, buf, 0, *args)
+            status, did, wrote = _advance(kernel, y, sim.h, done, n, stride, buf, 0, args)
             done += did
             pending = wrote
             bar.update(done)
@@ -278,4 +308,6 @@ def _simulate_streamed(params, progress, path):
                          "summary_window_s": float(data[-1, 0] - data[0, 0])})
     if status:
         _diverged(result, status, done, rows, float(data[-1, 0]), y, sim)
+    if stop.hit:
+        raise result.interrupted("reference")
     return result

@@ -5,26 +5,44 @@ import os
 import warnings
 
 from .parameters import SOLVERS, ConfigError, ConfigTypeError, DriveParameters
-from .results import Progress, SimulationDiverged, SimulationResult
+from .results import Progress, SimulationDiverged, SimulationInterrupted, SimulationResult
 from .vehicle import VehicleParameters, simulate_vehicle
 
-__all__ = ["simulate", "SimulationResult", "SimulationDiverged", "Progress"]
+__all__ = ["simulate", "check_sampled_drive", "SimulationResult", "SimulationDiverged", "SimulationInterrupted",
+           "Progress"]
 
 
-def _check_damping(params):
-    """An active damper that destabilises the sampled drive is refused (``models.steady_state_sampled``); one
-    still to be commissioned (``control.damping_commissioning``) too: the studies and the command line
-    commission it first (``models.analysis.damper_commissioning.commissioned``)."""
-    from .steady_state_sampled import check_active_damping
+def check_sampled_drive(params):
+    """An unstable sampled current loop, and an active damper that destabilises the sampled drive, are refused
+    (``models.steady_state_sampled``); a damper still to be commissioned (``control.damping_commissioning``)
+    too: the studies and the command line commission it first
+    (``models.analysis.damper_commissioning.commissioned``)."""
+    from .steady_state_sampled import check_active_damping, check_current_loop
     c = params.control
     if params.foc and c.active_damping and c.damping_commissioning:
         raise ConfigError("control.damping_commissioning = true: the damper is commissioned before the run by "
                           "models.analysis.damper_commissioning.commissioned(params) (wheelset-drive simulate and "
                           "the studies do it); simulate() runs a damper as given")
     try:
+        check_current_loop(params)
         check_active_damping(params)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
+
+
+def _check_current_loops(vehicle):
+    """Each FOC drive of a vehicle with an unstable sampled current loop is refused, named (alike drives once)."""
+    from .steady_state_sampled import check_current_loop
+    seen = set()
+    for name, p in zip(vehicle.axle_names, vehicle.axles):
+        key = p.to_toml()
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            check_current_loop(p)
+        except ValueError as exc:
+            raise ConfigError(f"{name}: {exc}") from None
 
 
 def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
@@ -40,7 +58,9 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     its name). ``timeseries_path``: where the time series will be written; a reference run of one drive too
     large for memory streams its rows there as it goes (``result.extra["timeseries_file"]``).
 
-    Raises :class:`SimulationDiverged` (with the partial result) if the run leaves the physical range.
+    Raises :class:`SimulationDiverged` (with the partial result) if the run leaves the physical range or, under
+    FOC, its current passes the overcurrent trip (``models.results.OVERCURRENT_FACTOR`` × i_max), and
+    :class:`SimulationInterrupted` (a ``KeyboardInterrupt``, with the partial result) on Ctrl-C.
     """
     from pathlib import Path
 
@@ -65,15 +85,16 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
     if is_drive:
         path = Path(timeseries_path) if timeseries_path is not None else None
         check = check_run(params, solver, allow_large=allow_large, stream_dir=path.parent if path else None)
-        _check_damping(params)
+        check_sampled_drive(params)
         flags, stream_to = check.summary_flags, path if check.stream else None
     else:
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags
                  for name, p in zip(params.axle_names, params.axles)}
+        _check_current_loops(params)
     try:
         result = (_simulate_drive(params, solver, progress, stream_to) if is_drive else
                   simulate_vehicle(params, solver, progress))
-    except SimulationDiverged as exc:
+    except (SimulationDiverged, SimulationInterrupted) as exc:
         exc.result.extra.update(flags)
         raise
     result.extra.update(flags)
