@@ -543,10 +543,11 @@ INTERRUPTED = {
 
 def run() -> None:
     """The ``wheelset-drive`` console script."""
+    from .analysis.study import WORKERS_ENDED
     code = main()
-    if code == 130:  # Ctrl-C: all that is kept is written; leave without the interpreter's exit hooks, where a
-        sys.stdout.flush()  # process pool's manager thread can wait forever on a worker ended mid-reply
-        sys.stderr.flush()
+    if code == 130 and WORKERS_ENDED:  # Ctrl-C ended pool workers mid-task: all that is kept is written; leave
+        sys.stdout.flush()  # without the interpreter's exit hooks, where the pool's manager thread can wait
+        sys.stderr.flush()  # forever on a worker ended mid-reply (seen with paper --jobs 2); otherwise exit as usual
         os._exit(130)
     sys.exit(code)
 

@@ -145,12 +145,14 @@ def _ctrl_c(tmp_path, args, marker):
 @pytest.mark.parametrize("solver", ["reference", "exudyn-rk4"])
 def test_ctrl_c_of_simulate_keeps_the_rows_so_far(tmp_path, solver):
     import json
-    rc, err, out, _ = _ctrl_c(tmp_path, ["simulate", "runs/base.toml", "--solver", solver, "--no-plot",
-                                         "--set", "simulation.t_end=200"], f"{solver} [")
+    # long enough that the progress bar (shown after 2 s) appears on a fast machine too: 1000 s simulated
+    rc, err, out, _ = _ctrl_c(tmp_path, ["simulate", "runs/base.toml", "--solver", solver, "--no-plot", "--allow-large",
+                                         "--set", "simulation.t_end=1000", "--set", "simulation.output_dt=0.002"],
+                              f"{solver} [")
     assert rc == 130, err
     assert "Traceback" not in err and "does not resume" in err, err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["status"] == "interrupted" and 0 < summary["t_end_s"] < 200
+    assert summary["status"] == "interrupted" and 0 < summary["t_end_s"] < 1000
     rows = (out / "timeseries.csv").read_text().splitlines()
     t_last = float(rows[-1].split(",")[0])
     assert t_last == pytest.approx(summary["t_end_s"]) and f"t = {t_last:.6g} s" in err

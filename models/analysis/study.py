@@ -143,12 +143,18 @@ def worker_init(parent_pid):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+#: set when :func:`end_pool` ended workers mid-task: the console script then leaves without the interpreter's
+#: exit hooks (``models.cli.run``), where the pool's manager thread can wait forever on a worker ended mid-reply
+WORKERS_ENDED = []
+
+
 def end_pool(pool):
     """On Ctrl-C: drop the tasks not started and end the workers (they ignore SIGINT, ``worker_init``), so
     that leaving the pool does not wait for the running tasks."""
     pool.shutdown(wait=False, cancel_futures=True)
     for child in multiprocessing.active_children():
         child.terminate()
+        WORKERS_ENDED.append(child.pid)
 
 
 def run_parallel(function, tasks, jobs, finish, died):
