@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import check_inputs_outside, check_writable, prepare_out, write_run
+from .output import check_inputs_outside, check_writable, default_out, prepare_out, short_hash, write_run
 from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
 
@@ -22,7 +22,7 @@ def cmd_simulate(args) -> int:
     overrides = list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
     params = load_drive_or_vehicle(args.config, overrides)
     drives = getattr(params, "axles", (params,))
-    out_dir = Path(args.out) if args.out else Path("out") / Path(args.config).stem
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])  # before any work: never over an earlier result
     for p in drives:  # refusals before mkdir (a vehicle's series is not streamed)
         check_run(p, params.simulation.solver, allow_large=args.allow_large,
@@ -70,13 +70,55 @@ def _print_twist(label, s):
             print(f"  note: {s[note]}")
 
 
+def _sweep_overrides(args) -> list:
+    return list(args.set or []) + ([f'simulation.solver="{args.solver}"'] if args.solver else [])
+
+
+def default_out_base(args, params=None) -> Path:
+    """Where the command of ``args`` writes without ``--out``, before numbering: ``out/<name>``, the name from
+    the command and its input (a sweep's also from the sweep's hash, so that a rerun resumes there)."""
+    def stem(path):
+        return Path(path).stem
+    command = args.command
+    if command == "simulate":
+        name = stem(args.config)
+    elif command in ("paper", "calibrate"):
+        name = command + (f"-{stem(args.config)}" if args.config else "")
+        name += "-matrix" if getattr(args, "matrix", False) else ""
+        name += "-axle-load" if getattr(args, "axle_load", False) else ""
+    elif command == "detect":
+        signals = Path(args.signals)
+        name = (signals.parent.name if signals.stem == "timeseries" and signals.parent.name else signals.stem)
+        name += "-detect"
+    elif command == "sweep":
+        from .analysis.sweep import sweep_spec
+        params = params if params is not None else load_config(args.config, _sweep_overrides(args))
+        name = f"{stem(args.config)}-sweep-{short_hash(sweep_spec(params, args.param or [], params.simulation.solver))}"
+    else:  # stability, effort, runup
+        name = f"{stem(args.config)}-{command}"
+    return Path("out") / name
+
+
+def output_folder(args, params=None, announce=True) -> Path:
+    """``--out``, or the default folder (``default_out_base``; numbered -2, -3, ... where it holds a result,
+    but a sweep's is its own), said at the start."""
+    if args.out:
+        return Path(args.out)
+    base = default_out_base(args, params)
+    out = base if args.command == "sweep" else default_out(base, args.force)
+    if announce:
+        held = f", as {base} holds an earlier result" if out != base else ""
+        print(f"output folder: {out}{held} (--out DIR to choose)", flush=True)
+    return out
+
+
 def cmd_paper(args) -> int:
     from .analysis.paper import run_paper
 
     overrides = list(args.set or [])
     params = load_config(args.config, overrides) if args.config else loads_config("", overrides)
     solver = args.solver or "exudyn-rk4"
-    out_dir = Path(args.out)
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
     from .checks import check_run
     check_run(params, solver)  # the base's refusals and warnings before the study (its variants vary k2, c2)
@@ -123,7 +165,7 @@ def cmd_calibrate(args) -> int:
 
     overrides = list(args.set or [])
     params = load_config(args.config, overrides) if args.config else loads_config("", overrides)
-    out_dir = Path(args.out)
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
     from .checks import check_run
     check_run(params)  # the base's refusals and warnings before the search
@@ -165,7 +207,7 @@ def cmd_stability(args) -> int:
         raise ConfigError("--map: the two axes vary the same parameter")
     st.check_map_size(axes, args.allow_large)  # the size first, then every value against the parameters
     axes = [st.parse_map(spec, params, allow_large=args.allow_large) for spec in (args.map or [])]
-    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-stability")
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
     try:
         op = st.drive_operating_point(params)
@@ -207,13 +249,10 @@ def cmd_sweep(args) -> int:
 
     from .analysis.sweep import run_sweep
 
-    overrides = list(args.set or [])
-    if args.solver:
-        overrides.append(f'simulation.solver="{args.solver}"')
-    params = load_config(args.config, overrides)
+    params = load_config(args.config, _sweep_overrides(args))
     if args.scheduler and args.dask_local:
         raise ConfigError("--scheduler and --dask-local exclude each other: give one")
-    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-sweep")
+    out_dir = output_folder(args, params)
     check_writable(out_dir)
     check_inputs_outside(out_dir, [args.config])
     t0 = time.perf_counter()  # run_sweep validates every variant before any run (the number first)
@@ -238,7 +277,7 @@ def cmd_detect(args) -> int:
 
     from .parameters import check_input_file
     check_input_file(args.signals, "signal file")
-    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.signals).stem + "-detect")
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.signals, args.config])
     band, extra = (20.0, 400.0), {}
     if args.config:
@@ -289,7 +328,7 @@ def cmd_effort(args) -> int:
         raise ConfigError(f"--speeds {args.speeds!r}: {min(speeds_kmh):g} km/h is negative; the curve is for "
                           f"forward running, speeds >= 0")
     params = load_drive_or_vehicle(args.config, list(args.set or []))
-    out_dir = Path(args.out) if args.out else Path("out") / (Path(args.config).stem + "-effort")
+    out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
     curve = tractive_effort_curve(params, np.asarray(speeds_kmh) / 3.6)
     written = write(curve, out_dir, f"{Path(args.config).name}: steady tractive effort")
@@ -350,7 +389,8 @@ def _add_simulate(sub) -> None:
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
                    help="override one parameter (repeatable), e.g. --set drivetrain.k2=2e7")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: simulation.solver of the config)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>); must be new or empty")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>, numbered -2, -3, ... "
+                                                "if it holds a result); must be new or empty")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--allow-large", action="store_true",
                    help="run beyond the documented limits of time and size (docs/hardening.md)")
@@ -364,14 +404,16 @@ def _add_studies(sub) -> None:
     def study_options(p, config_help, default_out):
         p.add_argument("--config", help=config_help)
         p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
-        p.add_argument("--out", default=default_out, metavar="DIR", help=f"output folder (default: {default_out})")
+        p.add_argument("--out", metavar="DIR", help=f"output folder (default: {default_out}, numbered -2, -3, ... "
+                                                     f"if it holds a result); must be new or empty")
         p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1,
                        help="parallel processes (default: the number of cores)")
         p.add_argument("--force", action="store_true", help="overwrite an existing output folder")
         p.add_argument("--quiet", action="store_true", help="no progress line")
 
     p = sub.add_parser("paper", help="reproduce the paper's study: Figs. 3-5, Table 3 and report.md")
-    study_options(p, "TOML parameter file (default: the paper-literal defaults, runs/base.toml)", "out/paper")
+    study_options(p, "TOML parameter file (default: the paper-literal defaults, runs/base.toml)",
+                  "out/paper[-<config name>][-matrix|-axle-load]")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: exudyn-rk4)")
     p.add_argument("--matrix", action="store_true",
                    help="judge the claims under each model variant (paper-literal, FOC, asymmetric, relaxation, "
@@ -387,7 +429,7 @@ def _add_studies(sub) -> None:
 
     p = sub.add_parser("calibrate", help="search r, s0, t_k, adhesion and initial state for the set closest to "
                                          "Table 3 that keeps the phenomenon")
-    study_options(p, "TOML parameter file for everything not searched (default: the defaults)", "out/calibrate")
+    study_options(p, "TOML parameter file for everything not searched (default: the defaults)", "out/calibrate[-<config name>]")
     p.add_argument("--write", metavar="FILE", help="also write the calibrated config here, e.g. runs/calibrated.toml")
     p.set_defaults(func=cmd_calibrate)
 
@@ -397,7 +439,8 @@ def _add_stability(sub) -> None:
     p = sub.add_parser("stability", help="operating point, eigenvalues of the coupled system, stability maps")
     p.add_argument("config", help="TOML parameter file, e.g. runs/base.toml")
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-stability); new or empty")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-stability, numbered -2, -3, "
+                                                "... if it holds a result); new or empty")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.add_argument("--allow-large", action="store_true",
                    help=f"a map beyond the documented limit of points (docs/hardening.md)")
@@ -414,7 +457,8 @@ def _add_effort(sub) -> None:
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
     p.add_argument("--speeds", default=EFFORT_SPEEDS, metavar="START:STOP:N",
                    help=f"vehicle speeds in km/h, evenly spaced (default {EFFORT_SPEEDS})")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-effort); new or empty")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-effort, numbered -2, -3, "
+                                                "... if it holds a result); new or empty")
     p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.set_defaults(func=cmd_effort)
 
@@ -424,12 +468,17 @@ def _add_runup(sub) -> None:
     from .runup import add_arguments
     p = sub.add_parser("runup", help="a train's run-up: simulate, compare with the hand integration, figure")
     add_arguments(p)
+    p.add_argument("--force", action="store_true", help="write into a non-empty output folder")
     p.set_defaults(func=cmd_runup)
 
 
 def cmd_runup(args) -> int:
+    from .parameters import check_input_file
     from .runup import report_line, run_runup
-    print(report_line(*run_runup(args.config, args.out, args.speed, args.solver, args.set or ())))
+    check_input_file(args.config, "config")
+    out_dir = output_folder(args)
+    prepare_out(out_dir, args.force, inputs=[args.config])  # before the run: never over an earlier result
+    print(report_line(*run_runup(args.config, out_dir, args.speed, args.solver, args.set or ())))
     return 0
 
 
@@ -443,7 +492,8 @@ def _add_sweep(sub) -> None:
     p.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override one parameter (repeatable)")
     p.add_argument("--solver", choices=SOLVERS, help="solver (default: simulation.solver of the config)")
     p.add_argument("--jobs", type=_positive_int("--jobs"), default=os.cpu_count() or 1, help="parallel processes (default: cores)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-sweep); rerun to resume")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<config name>-sweep-<hash of the "
+                                                "sweep>, its own folder per sweep); rerun to resume")
     p.add_argument("--timeseries", action="store_true", help="also write each variant's timeseries.csv")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty folder, or replace a different sweep's sweep.csv there")
@@ -462,7 +512,8 @@ def _add_detect(sub) -> None:
     p.add_argument("signals", metavar="SIGNALS.csv",
                    help="CSV with a header: t,i_a,i_b,i_c or t,i_s_alpha,i_s_beta (e.g. a timeseries.csv), "
                         "optionally omega_motor; see docs/detect.md")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<csv name>-detect)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: out/<csv name>-detect, or out/<folder>-detect for a timeseries.csv; "
+                        "numbered -2, -3, ... if it holds a result)")
     p.add_argument("--config", metavar="TOML", help="drive config: search a band around its mechanical modes")
     p.add_argument("--band", metavar="LO:HI", help="frequency band in Hz (default 20:400, or from --config)")
     p.add_argument("--window", metavar="S", type=float,

@@ -30,15 +30,39 @@ def atomic_write(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def ran_params(result):
+    """``result``'s parameters with ``simulation.solver`` the solver that ran (a study passes its solver
+    apart from the parameters): the config written beside a result reproduces it."""
+    params = result.params
+    if params.simulation.solver == result.solver:
+        return params
+    if hasattr(params, "axles"):  # a vehicle: every axle carries the run's [simulation]
+        import dataclasses
+        return dataclasses.replace(params, axles=tuple(a.replace(simulation=dict(solver=result.solver))
+                                                       for a in params.axles))
+    return params.replace(simulation=dict(solver=result.solver))
+
+
+def write_units(csv_path: Path, columns) -> None:
+    """Write the sidecar ``<name>.units.csv`` of the time series ``csv_path``: one row per column, ``column,unit``
+    (``timeseries.unit_of``); the series itself keeps its one header line, read unchanged by ``pd.read_csv``."""
+    from .timeseries import unit_of
+    csv_path = Path(csv_path)
+    lines = ["column,unit"] + [f"{c},{unit_of(c)}" for c in columns]
+    atomic_write(csv_path.with_name(csv_path.stem + ".units.csv"), "\n".join(lines) + "\n")
+
+
 def write_run(out_dir: Path, result) -> None:
-    """Write ``timeseries.csv``, ``config.toml`` (the resolved parameters, ``to_toml``) and ``summary.json`` of
-    ``result`` (one drive's or a vehicle's) into ``out_dir``."""
+    """Write ``timeseries.csv`` with its units (``timeseries.units.csv``), ``config.toml`` (the resolved
+    parameters with the solver that ran, ``to_toml``) and ``summary.json`` of ``result`` (one drive's or a
+    vehicle's) into ``out_dir``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     streamed = result.extra.get("timeseries_file")
     if streamed is None or Path(streamed).resolve() != (out_dir / "timeseries.csv").resolve():
         result.timeseries.write_csv(out_dir / "timeseries.csv")  # a streamed run has written it already
-    (out_dir / "config.toml").write_text(result.params.to_toml(), encoding="utf-8")
+    (out_dir / "config.toml").write_text(ran_params(result).to_toml(), encoding="utf-8")
+    write_units(out_dir / "timeseries.csv", result.timeseries.columns)
     summary = json_safe(result.summary())
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
 
@@ -109,3 +133,34 @@ def prepare_out(out_dir: Path, force: bool, inputs=(), what: str = "--out") -> N
         listed = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
         raise ConfigError(f"{what} {str(out_dir)!r} exists and is not empty ({listed}): it may hold an earlier "
                           f"result; give a new or empty folder, or --force to write over it")
+
+
+#: The most numbered folders ``default_out`` tries before it gives up.
+MAX_NUMBERED = 10_000
+
+
+def default_out(base: Path, force: bool = False) -> Path:
+    """The folder a command writes to when no ``--out`` is given: ``base`` if it is new or empty (or with
+    ``force``), else the first of ``base-2``, ``base-3``, ... that is new or empty. A repeated run, or a
+    variant of it, never fails on an earlier result and never writes over it."""
+    base = Path(base)
+    if force or _free(base):
+        return base
+    for n in range(2, MAX_NUMBERED + 1):
+        candidate = base.with_name(f"{base.name}-{n}")
+        if _free(candidate):
+            return candidate
+    raise ConfigError(f"{str(base)!r} and {base.name}-2 ... {base.name}-{MAX_NUMBERED} all hold results: give "
+                      f"--out DIR, or clear old results")
+
+
+def _free(folder: Path) -> bool:
+    """A folder that does not exist (nor a dangling link by its name), or an empty one."""
+    return (not os.path.lexists(folder)) or (folder.is_dir() and not any(folder.iterdir()))
+
+
+def short_hash(spec) -> str:
+    """Eight hex digits of the SHA-256 of ``spec`` (anything JSON can write) with sorted keys: names a
+    default folder after what was run, so that the same run finds its folder again."""
+    import hashlib
+    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode("utf-8")).hexdigest()[:8]

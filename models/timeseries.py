@@ -32,6 +32,17 @@ STATES = ("phi_motor", "phi_pinion", "phi_wheel_l", "phi_wheel_r",
           "i_s_alpha", "i_s_beta", "i_r_d", "i_r_q",
           "T_creep_l", "T_creep_r", "x_vehicle", "V")
 INDEX = {name: i for i, name in enumerate(COLUMNS)}
+#: Units of a vehicle run's own columns beyond :data:`UNITS` (the wheel loads).
+WHEEL_LOAD_UNIT = "N"
+
+
+def unit_of(column: str) -> str:
+    """The SI unit of a column of one drive's series (:data:`UNITS`) or of a vehicle's (``axle1.twist``: the
+    drive column's; ``axle1.N_l``: N)."""
+    name = column.partition(".")[2] if "." in column else column
+    if name in WHEEL_LOADS:
+        return WHEEL_LOAD_UNIT
+    return UNITS[name]
 #: A vehicle run's time series (``models.vehicle``, docs/vehicle.md): these columns first, then for each axle
 #: ``axleK.<c>`` for c in :data:`AXLE_COLUMNS` (the drive's columns but t, V, x_vehicle), then ``axleK.N_l``,
 #: ``axleK.N_r`` (the wheel loads [N]).

@@ -794,7 +794,8 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     figure_axle_torque(rows, sat_runs, params, out_dir / "fig7_axle_torque.png")
     write_csv(out_dir / "table3.csv", table)
     write_csv(out_dir / "variants.csv", rows)
-    (out_dir / "config.toml").write_text(params.to_toml(), encoding="utf-8")
+    # the study's config with the solver its variants ran (each variant's own is in variants/<name>/)
+    (out_dir / "config.toml").write_text(params.replace(simulation=dict(solver=solver)).to_toml(), encoding="utf-8")
     sections = [merit_section(rows, params, sat_notes), stability_section(params), *extra_sections]
     write_report(out_dir, params, solver, rows, table, claim_list, failures, time.perf_counter() - t0, sections)
     return rows, table, failures, claim_list

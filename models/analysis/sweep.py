@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..output import atomic_write, is_empty_folder, json_safe
+from ..output import atomic_write, is_empty_folder, json_safe, write_units
 from ..parameters import ConfigError
 from .ranges import parse_range, resolve_name
 
@@ -193,6 +193,7 @@ class Sweep:
             tmp = d / "timeseries.csv.tmp"
             TimeSeries(outcome["timeseries"]).write_csv(tmp)
             os.replace(tmp, d / "timeseries.csv")
+            write_units(d / "timeseries.csv", TimeSeries(outcome["timeseries"]).columns)
             record["timeseries_rows"] = int(len(outcome["timeseries"]))
         atomic_write(d / "summary.json", json.dumps(record, indent=2) + "\n")  # last: marks the variant done
         self.summaries[outcome["key"]] = record
