@@ -26,7 +26,7 @@ import numpy as np
 
 from .parameters import ConfigError, DriveParameters
 from .results import run_steps
-from .timeseries import COLUMNS
+from .timeseries import COLUMNS, STATES
 
 RK4_REAL_LIMIT = 2.785   # |λh| on the negative real axis
 RK4_IMAG_LIMIT = 2.83    # |λh| on the imaginary axis (2√2)
@@ -43,8 +43,8 @@ STREAM_BYTES = 256 * 1024 ** 2
 #: 14 µs exudyn-implicit. Per output row written as CSV: 20 µs.
 SECONDS_PER_STEP = {"reference": 1.0e-6, "exudyn-rk4": 7.0e-6, "exudyn-implicit": 1.5e-5}
 SECONDS_PER_CSV_ROW = 2.0e-5
-CSV_BYTES_PER_ROW = 24 * 24          # 17 significant digits, sign, exponent, comma
-BYTES_PER_ROW_IN_MEMORY = (16 + 24) * 8  # the states and the full time series
+CSV_BYTES_PER_ROW = 24 * len(COLUMNS)  # per value: 17 significant digits, sign, exponent, comma
+BYTES_PER_ROW_IN_MEMORY = (len(STATES) + len(COLUMNS)) * 8  # the states and the full time series
 
 
 #: Plausible ranges of a railway wheelset drive (docs/hardening.md): outside them a run warns, naming the

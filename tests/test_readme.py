@@ -253,3 +253,23 @@ def test_the_readme_runs_in_order_on_a_fresh_copy(tmp_path):
         if proc.returncode != 0:
             failures.append(f"python block {block[:60]!r}: {proc.stderr[-600:]}")
     assert not failures, "\n".join(failures)
+
+
+# ---------------------------------------------------------------------------------------------- the quick subset
+
+def test_every_slow_test_entry_names_a_test_that_exists():
+    """An entry of tests/slow_tests.txt that names no test (renamed, removed) would silently put a slow test
+    back into the quick subset: each names a test module, or a test function defined in it."""
+    import ast
+
+    from conftest import slow_test_ids
+    ids = slow_test_ids()
+    assert ids, "tests/slow_tests.txt lists no test"
+    for entry in sorted(ids):
+        module, _, name = entry.partition("::")
+        path = ROOT / module
+        assert path.is_file() and path.name.startswith("test_"), f"slow_tests.txt: {entry}: no test module {module}"
+        if name:
+            defined = {n.name for n in ast.parse(path.read_text(encoding="utf-8")).body
+                       if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))}
+            assert name.split("[", 1)[0] in defined, f"slow_tests.txt: {entry}: no test {name} in {module}"
