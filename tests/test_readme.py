@@ -273,3 +273,39 @@ def test_every_slow_test_entry_names_a_test_that_exists():
             defined = {n.name for n in ast.parse(path.read_text(encoding="utf-8")).body
                        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))}
             assert name.split("[", 1)[0] in defined, f"slow_tests.txt: {entry}: no test {name} in {module}"
+
+
+# ---------------------------------------------------------------------------------------------- config.toml
+
+def test_a_runs_config_toml_runs_the_same_run_again(tmp_path, monkeypatch):
+    """``simulate`` with ``--solver`` and ``--set``, then ``simulate`` of the folder's config.toml: the same
+    time series, byte for byte, and the config names the solver that ran."""
+    from models.cli import main
+    monkeypatch.chdir(tmp_path)
+    base = str(ROOT / "runs" / "base.toml")
+    assert main(["simulate", base, "--solver", "reference", "--set", "simulation.t_end=0.05", "--set",
+                 "drivetrain.c2=80", "--out", "first", "--quiet", "--no-plot"]) == 0
+    assert 'solver = "reference"' in (tmp_path / "first" / "config.toml").read_text()
+    assert main(["simulate", "first/config.toml", "--out", "again", "--quiet", "--no-plot"]) == 0
+    assert (tmp_path / "first" / "timeseries.csv").read_bytes() == (tmp_path / "again" / "timeseries.csv").read_bytes()
+
+
+def test_the_written_config_carries_the_solver_that_ran_not_the_configs():
+    """A study passes its solver apart from the parameters (``paper`` runs exudyn-rk4 on a config that says
+    reference): ``ran_params`` gives the parameters with the solver of the result, for a drive and a vehicle."""
+    from types import SimpleNamespace
+
+    from models import DriveParameters
+    from models.output import ran_params
+    from models.parameters import loads_config
+    p = DriveParameters()
+    assert p.simulation.solver == "reference"
+    ran = ran_params(SimpleNamespace(params=p, solver="exudyn-rk4"))
+    assert ran.simulation.solver == "exudyn-rk4"
+    assert loads_config(ran.to_toml(), []).simulation.solver == "exudyn-rk4"
+    assert ran.replace(simulation=dict(solver="reference")).to_toml() == p.to_toml()  # nothing else changed
+    from models.vehicle import load_vehicle_config
+    v = load_vehicle_config(str(ROOT / "runs" / "locomotive_bobo.toml"), ['simulation.solver="reference"'])
+    ran_v = ran_params(SimpleNamespace(params=v, solver="exudyn-implicit"))
+    assert [a.simulation.solver for a in ran_v.axles] == ["exudyn-implicit"] * len(v.axles)
+    assert 'solver = "exudyn-implicit"' in ran_v.to_toml()
