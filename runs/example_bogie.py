@@ -5,7 +5,7 @@ prefixed with it, so the two drives live side by side; both push the same vehicl
 resistance holds back (``add_vehicle_mass``; the drives and the vehicle share the system's one rail ground).
 The rear axle has softer axle halves, so each wheelset vibrates at its own frequency.
 
-    python runs/example_bogie.py [--t-end 1] [--out out/example_bogie]
+    python runs/example_bogie.py [--t-end 1] [--out DIR] [--force]
 """
 import argparse
 from pathlib import Path
@@ -19,6 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from models import load_config  # noqa: E402
 from models.exudyn_drive import add_drive, add_vehicle_mass, settings_for, timeseries_from_sensors  # noqa: E402
+from models.output import default_out, prepare_out  # noqa: E402
 from models.timeseries import dominant_frequency  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -27,7 +28,8 @@ HERE = Path(__file__).resolve().parent
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--t-end", type=float, default=1.0, help="simulated time [s] (default 1)")
-    ap.add_argument("--out", default="out/example_bogie", help="output folder")
+    ap.add_argument("--out", help="output folder (default out/example_bogie, numbered -2, -3, ... where it holds a result)")
+    ap.add_argument("--force", action="store_true", help="write into a non-empty --out")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
@@ -53,7 +55,9 @@ def main(argv=None):
     ss.solution.sensors.writePeriod = front.simulation.output_dt
     mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
 
-    out = Path(args.out)
+    out = Path(args.out) if args.out else default_out(Path("out/example_bogie"), args.force)
+    prepare_out(out, args.force)
+    print(f"output folder: {out}", flush=True)
     out.mkdir(parents=True, exist_ok=True)
     series = {}
     fig, ax = plt.subplots(3, 1, figsize=(7, 7), sharex=True, constrained_layout=True)

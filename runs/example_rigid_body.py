@@ -11,7 +11,7 @@ its Rxyz angle about z (coordinate 5, the third angle: never singular for a spin
 wheel angle. The joints make it a constrained system: solved with Exudyn's implicit trapezoidal rule
 (``exudyn-implicit``: the drive's constraint gear form, and a creep law Newton can pass zero creep on).
 
-    python runs/example_rigid_body.py [--t-end 0.5] [--out out/example_rigid_body]
+    python runs/example_rigid_body.py [--t-end 0.5] [--out DIR] [--force]
 """
 import argparse
 from pathlib import Path
@@ -26,6 +26,7 @@ from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeRigid, NodePointGro
 from models import load_config
 from models.exudyn_drive import add_drive, settings_for, timeseries_from_sensors
 from models.initial import initial_state
+from models.output import default_out, prepare_out
 
 HERE = Path(__file__).resolve().parent
 BODY_MASS = 20.0e3          # kg, the car body's share of this wheelset
@@ -94,14 +95,17 @@ def run(params, rigid=True):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--t-end", type=float, default=0.5, help="simulated time [s] (default 0.5)")
-    ap.add_argument("--out", default="out/example_rigid_body", help="output folder")
+    ap.add_argument("--out", help="output folder (default out/example_rigid_body, numbered -2, -3, ... where it holds a result)")
+    ap.add_argument("--force", action="store_true", help="write into a non-empty --out")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
     params = load_config(HERE / "base.toml", [f"simulation.t_end={args.t_end}", 'initial.currents="steady-state"',
                                               'track.adhesion="polach-dry"', "track.creep_regularization=0.002"])
     ts = run(params)
-    out = Path(args.out)
+    out = Path(args.out) if args.out else default_out(Path("out/example_rigid_body"), args.force)
+    prepare_out(out, args.force)
+    print(f"output folder: {out}", flush=True)
     out.mkdir(parents=True, exist_ok=True)
     ts.write_csv(out / "timeseries.csv")
     tail = ts["twist"][int(0.8 * len(ts)):]

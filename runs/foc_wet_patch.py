@@ -13,17 +13,19 @@ from pathlib import Path
 
 from models import load_config, simulate
 from models.analysis.figures import compare
-from models.output import prepare_out, write_run
+from models.output import default_out, prepare_out, write_run
 
 HERE = Path(__file__).resolve().parent
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/foc_wet_patch", help="output folder (default out/foc_wet_patch)")
+    ap.add_argument("--out", help="output folder (default out/foc_wet_patch, numbered -2, -3, ... where it holds a "
+                                   "result)")
     ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     args = ap.parse_args(argv)
-    out = Path(args.out)
+    out = Path(args.out) if args.out else default_out(Path("out/foc_wet_patch"), args.force)
+    print(f"output folder: {out}", flush=True)
     prepare_out(out, args.force, inputs=[HERE / "foc_wet_patch.toml"])
     runs = {}
     for label, antislip in (("anti-slip on", "true"), ("anti-slip off", "false")):
