@@ -17,6 +17,7 @@ import datetime
 import os
 import platform
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -32,11 +33,22 @@ MAP = ["--map", "c2+c3=0:1000:41", "--map", "s0=0.005:0.5:61"]
 SWEEP = ["--param", "k2+k3=1e7,2e7,3.5e7,6.9e7", "--param", "c2+c3=50:200:4", "--jobs", "2"]
 
 
+CPU_SECONDS = []  # the CPU time (user + system, the process and its children) of each run, in order
+
+
+def _children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run(argv, cwd, env, pattern=None):
-    """Wall time of ``argv`` as a process [s], and the float ``pattern``'s group reads from its output."""
-    t0 = time.perf_counter()
+    """Wall time of ``argv`` as a process [s], and the float ``pattern``'s group reads from its output. Its CPU
+    time is appended to ``CPU_SECONDS``: on a loaded machine the wall time grows with the load, the CPU
+    time much less."""
+    t0, c0 = time.perf_counter(), _children_cpu()
     proc = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    CPU_SECONDS.append(_children_cpu() - c0)
     if proc.returncode != 0:
         raise SystemExit(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
     found = re.search(pattern, proc.stdout, re.M) if pattern else None
@@ -45,12 +57,18 @@ def run(argv, cwd, env, pattern=None):
 
 def median_of(rounds, argv, cwd, env, pattern=None):
     walls, inner = [], []
+    del CPU_SECONDS[:]
     for _ in range(rounds):
         w, x = run(argv, cwd, env, pattern)
         walls.append(w)
         if x is not None:
             inner.append(x)
     return statistics.median(walls), (statistics.median(inner) if inner else None), walls
+
+
+def _cpu() -> tuple:
+    """The median CPU time of the rounds just run [s], as a one-element tuple (the rows' first field)."""
+    return (f"{statistics.median(CPU_SECONDS):.1f} s",)
 
 
 def machine() -> list:
@@ -81,39 +99,43 @@ def measure(repeat, with_tests) -> list:
         env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
         cold = {**env, "NUMBA_CACHE_DIR": str(Path(tmp) / "numba-cache")}
         (Path(tmp) / "runs").symlink_to(ROOT / "runs")
+        del CPU_SECONDS[:]
         w, _ = run(cli + ["paper", "--quiet", "--out", "out/cold"], tmp, cold)
-        rows.append(("`wheelset-drive paper`, first run (empty numba cache: it compiles)", f"{w:.1f} s",
+        rows.append(_cpu() + ("`wheelset-drive paper`, first run (empty numba cache: it compiles)", f"{w:.1f} s",
                      "`wheelset-drive paper`", 1))
         w, _, _ = median_of(repeat, cli + ["paper", "--quiet", "--force", "--out", "out/warm"], tmp, cold)
-        rows.append(("`wheelset-drive paper`, again (numba's cache)", f"{w:.1f} s", "`wheelset-drive paper`", repeat))
+        rows.append(_cpu() + ("`wheelset-drive paper`, again (numba's cache)", f"{w:.1f} s", "`wheelset-drive paper`", repeat))
         for solver in ("reference", "exudyn-rk4"):
             w, inner, _ = median_of(repeat, cli + ["simulate", "runs/base.toml", "--solver", solver, "--quiet",
                                                    "--force", "--out", f"out/{solver}"], tmp, cold,
                                     r" in ([0-9.]+) s wall")
-            rows.append((f"`simulate runs/base.toml` (1 s simulated), {solver}: the run / the whole command",
+            rows.append(_cpu() + (f"`simulate runs/base.toml` (1 s simulated), {solver}: the run / the whole command",
                          f"{inner:.3f} s / {w:.2f} s", f"`wheelset-drive simulate runs/base.toml --solver {solver}`",
                          repeat))
         w, inner, _ = median_of(repeat, cli + ["stability", "runs/base.toml", *MAP, "--force", "--out", "out/map"],
                                 tmp, cold, r"stability map: \d+ points in ([0-9.]+) s")
-        rows.append(("a 41 × 61 stability map: the map / per point / the whole command",
+        rows.append(_cpu() + ("a 41 × 61 stability map: the map / per point / the whole command",
                      f"{inner:.2f} s / {1e3 * inner / (41 * 61):.2f} ms / {w:.2f} s",
                      "`wheelset-drive stability runs/base.toml " + " ".join(MAP) + "`", repeat))
         w, _, _ = median_of(repeat, cli + ["sweep", "runs/base.toml", *SWEEP, "--quiet", "--force", "--out",
                                            "out/sweep"], tmp, cold)
-        rows.append(("a 16-variant sweep (1 s each), `--jobs 2`, the whole command (run anew: `--force`)",
+        rows.append(_cpu() + ("a 16-variant sweep (1 s each), `--jobs 2`, the whole command (run anew: `--force`)",
                      f"{w:.2f} s", "`wheelset-drive sweep runs/base.toml " + " ".join(SWEEP) + "`", repeat))
         w, _, _ = median_of(repeat, cli + ["--help"], tmp, cold)
-        rows.append(("`wheelset-drive --help` (start-up)", f"{w:.2f} s", "`wheelset-drive --help`", repeat))
+        rows.append(_cpu() + ("`wheelset-drive --help` (start-up)", f"{w:.2f} s", "`wheelset-drive --help`", repeat))
     if with_tests:
+        del CPU_SECONDS[:]
         w, _ = run([py, "-m", "pytest", "-q", "-p", "no:randomly", "-m", "not slow"], ROOT, env)
-        rows.append(("the quick test subset", f"{w:.0f} s", '`python -m pytest -q -m "not slow"`', 1))
+        rows.append(_cpu() + ("the quick test subset", f"{w:.0f} s", '`python -m pytest -q -m "not slow"`', 1))
     load1 = os.getloadavg()
     lines = [BEGIN, "", f"Measured {date} by `python benchmarks/performance.py --repeat {repeat}"
              + (" --with-tests" if with_tests else "") + "` on:", ""]
     lines += [f"- {m}" for m in machine()]
     lines += [f"- load average (1 min) {load0[0]:.1f} before, {load1[0]:.1f} after (a shared machine: other "
-              f"work ran alongside)", "", "| what | time | command | rounds (median) |", "|---|---|---|---|"]
-    lines += [f"| {what} | {t} | {cmd} | {n} |" for what, t, cmd, n in rows]
+              f"work ran alongside: the wall times grow with the load; the CPU time, user + system of the command and its "
+              f"processes, much less, and is what a quiet machine's wall time is close to for a one-process command)",
+              "", "| what | wall time | CPU time | command | rounds (median) |", "|---|---|---|---|---|"]
+    lines += [f"| {what} | {t} | {cpu} | {cmd} | {n} |" for cpu, what, t, cmd, n in rows]
     return lines + ["", END]
 
 
