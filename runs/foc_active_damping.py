@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from models import load_config, simulate
+from models.analysis.damper_commissioning import commissioned
 from models.analysis.stability import modes
 from models.output import prepare_out, write_run
 
@@ -53,14 +54,13 @@ def point_row(p, tuned):
     fastest other's; with ``tuned``'s: the same; tuned's f0 and φ]. With a damper the axle mode's growth rate is
     the largest of the modes the damper moved within ±25 % of its frequency (the axle mode and a filter mode
     that can hybridise with it), the other modes' the largest of the rest."""
-    from models.analysis.damper_commissioning import changed_modes, same_mode
+    from models.analysis.damper_commissioning import damped_modes
     off = modes(p.replace(control={"active_damping": False}))
     axle = next(m for m in off if m.name.startswith("axle"))
     row = [axle.frequency_Hz, axle.growth_rate, _fastest_other(off, [axle])]
     for q in (p, tuned):
         ms = modes(q)
-        near = [m for m in changed_modes(ms, off) if abs(m.frequency_Hz / axle.frequency_Hz - 1.0) < 0.25]
-        near = near or [same_mode(ms, axle)]
+        near = damped_modes(ms, off, axle)
         row += [max(m.growth_rate for m in near), _fastest_other(ms, near)]
     return row + [tuned.control.damping_frequency, tuned.control.damping_phase]
 
@@ -150,7 +150,8 @@ def main(argv=None):
     for wheelset, extra in WHEELSETS.items():
         runs = {}
         for label, on in (("damper off", "false"), ("damper on", "true")):
-            params = load_config(HERE / "foc_active_damping.toml", extra + [f"control.active_damping={on}"])
+            params = commissioned(load_config(HERE / "foc_active_damping.toml",
+                                              extra + [f"control.active_damping={on}"]))
             axle = next(m for m in modes(params) if m.name.startswith("axle"))
             result = simulate(params, progress=False)
             write_run(out / f"{wheelset}_{label.replace(' ', '_')}", result)

@@ -62,14 +62,25 @@ def _twist(r):
     return np.asarray(ts["t"]), np.asarray(ts["phi_wheel_l"]) - np.asarray(ts["phi_wheel_r"])
 
 
-def test_criteria_on_the_off_centre_wheelset():
+@pytest.mark.parametrize("setup", ["defaults", "scenario"])
+def test_criteria_on_the_off_centre_wheelset(setup):
     """From the operating point (twist seed 1e-4 rad), 5 s, reference solver: the axle mode's eigenvalue has a
     negative real part; the twist oscillation at 5 s is below 5 % of the undamped run's; the mean tractive
-    effort over the 5 s within 2 %; the eigenvalue's growth rate matches the simulated envelope's within 5 %."""
+    effort over the 5 s within 2 %; the eigenvalue's growth rate matches the simulated envelope's within 5 %.
+    "defaults": the package's fixed filter (K_d = 4000, f0 = 122 Hz, φ = 150°); "scenario": the damper of
+    runs/foc_active_damping.toml, K_d = 5500 commissioned to the drive."""
     run = ["simulation.t_end=5.0", "simulation.output_dt=2e-4", "initial.twist0=1e-4"]
     p0 = loads_config("", FOC + OFF_CENTRE + run)
     p1 = loads_config("", FOC + OFF_CENTRE + run + ON)
-    lam = _axle(p1).eigenvalue
+    if setup == "scenario":
+        from models.analysis.damper_commissioning import commission_damper, damped_modes
+        p1 = commission_damper(p1.replace(control={"damping_gain": 5500.0}))[0]
+        # the commissioned filter hybridises with the axle mode: the slower of the two is what the twist shows
+        off = modes(p0)
+        lam = max(damped_modes(modes(p1), off, next(m for m in off if m.name.startswith("axle"))),
+                  key=lambda m: m.growth_rate).eigenvalue
+    else:
+        lam = _axle(p1).eigenvalue
     assert lam.real < 0
     r0, r1 = simulate(p0, "reference", progress=False), simulate(p1, "reference", progress=False)
     t, tw0 = _twist(r0)
@@ -88,14 +99,24 @@ def test_criteria_on_the_off_centre_wheelset():
     # at ≈ 2.46 kNm), so both hold the same commanded operating point; the mean effort over the whole 5 s
     assert np.max(np.asarray(r0.timeseries["T_ref"])) < 0.95 * p0.control.T_demand
     assert abs(np.mean(F1) - np.mean(F0)) <= 0.02 * abs(np.mean(F0)), (np.mean(F1), np.mean(F0))
+    if setup == "scenario":
+        # not checked here: at −31.5 1/s the damped pair is below the drivetrain-symmetric mode's (247 Hz,
+        # −2.5 1/s) share of the twist by 0.1 s, and the fitted rate depends on the window (−24.8 to −34.2 1/s
+        # over 0-0.2/0.29 s, 5 or 10 periods): docs/foc.md, "the range"
+        return
     # envelope: the twist's amplitude at the mode's frequency, least squares over windows of 10 periods (an
-    # offset and a slope taken out: the slow modes), fitted where it decays
+    # offset and a slope taken out: the slow modes; the drivetrain-symmetric mode at ≈ 247 Hz fitted alongside:
+    # once the damped mode is 9 e-folds down its leakage into the fit would be larger), fitted where it decays
+    w2 = max((m for m in modes(p1) if m.frequency_Hz > 200.0 and m.name.startswith("drivetrain")),
+             key=lambda m: m.growth_rate).eigenvalue.imag
     w, dt = lam.imag, t[1] - t[0]
     n = int(round(10 * 2 * math.pi / w / dt))
     t_w, env = [], []
-    for i0 in range(int(0.2 / dt), int(1.5 / dt), n):
+    # over 0.2-1.5 s, or 9 e-folds where it decays faster (the twist then reaches round-off, ~1e-13 rad)
+    for i0 in range(int(0.2 / dt), int(min(1.5, 0.2 + 9.0 / abs(lam.real)) / dt), n):
         tt, seg = t[i0:i0 + n], tw1[i0:i0 + n]
-        A = np.column_stack([np.ones_like(tt), tt - tt[0], np.sin(w * tt), np.cos(w * tt)])
+        A = np.column_stack([np.ones_like(tt), tt - tt[0], np.sin(w * tt), np.cos(w * tt), np.sin(w2 * tt),
+                             np.cos(w2 * tt)])
         c = np.linalg.lstsq(A, seg, rcond=None)[0]
         t_w.append(tt.mean())
         env.append(math.hypot(c[2], c[3]))

@@ -11,10 +11,14 @@ drive-train damper from a measured resonance and a phase test.
    map at φ = 0° and 90° give |b| and arg b (the eigenvalue sensitivity to a feedback gain, measured on the
    map; first-order perturbation of a simple eigenvalue), and |b| must exceed :data:`REACHABLE`.
 2. The phase at the working gain ``control.damping_gain``: stepped over the circle in 15° and refined to
-   1.9° (a phase test on the drive: set φ, measure the decay), the one where the fastest of the modes the
-   damper moves grows slowest (the target, and a mode of the filter that couples with it: near f0 they can
-   hybridise, and the target's own decay alone would pick a phase that leaves its partner growing). The
-   first-order phase
+   0.47° (a phase test on the drive: set φ, measure the decay), the one where the damped modes grow slowest:
+   the modes the damper moves within ±25 % of f0 (:data:`NEAR`: the target, and a mode of the filter that
+   couples with it: near f0 they can hybridise, and the target's own decay alone would pick a phase that
+   leaves its partner growing). Modes outside the band (the drivetrain-symmetric mode at 200-330 Hz) are
+   not in the cost: the band-pass does not damp them, and trading the target's decay for theirs left the
+   target growing at +10.7 1/s where it can reach −18.7 (docs/foc.md, "the range"). The optimum is narrow
+   (at s0 = 0.05 with light wheels −18.7 1/s at the best phase, −0.65 at 2.4° from it), hence the fine
+   steps. The first-order phase
    180° − arg b is not used: at the working gain the filter's own poles (near f0) couple with the mode and the
    best phase moves (measured on the off-centre wheelset: 114° first-order, −2.6 1/s; 165° at K_d = 4000,
    −6.8 1/s; docs/foc.md).
@@ -32,6 +36,8 @@ PROBE_GAIN = 200.0
 #: the target must move by at least this much per unit gain [1/s per Nms/rad] to count as reachable; the
 #: finite-difference noise of an unreachable mode's eigenvalue is ~1e-9·|λ| ≈ 1e-6 1/s over PROBE_GAIN
 REACHABLE = 1e-7
+#: the damped modes: those the damper moves within this fraction of f0 (the target and its filter partner)
+NEAR = 0.25
 MECHANICAL = ("axle", "drivetrain", "clutch", "electromechanical")
 
 
@@ -112,22 +118,29 @@ def changed_modes(mode_list, modes_off):
     return [m for m in mode_list if np.min(np.abs(off - m.eigenvalue)) > 1e-3 * abs(m.eigenvalue) + 1e-3]
 
 
+def damped_modes(mode_list, modes_off, target):
+    """The modes of ``mode_list`` (the drive with the damper) that the damper moved within ±:data:`NEAR` of
+    ``target``'s frequency (the target and a filter mode it can hybridise with); the target alone when none."""
+    near = [m for m in changed_modes(mode_list, modes_off)
+            if abs(m.frequency_Hz / target.frequency_Hz - 1.0) < NEAR]
+    return near or [same_mode(mode_list, target)]
+
+
 def best_phase(params, target, modes_off):
     """φ [°] with the damper of ``params`` (module docstring, step 2): the lowest largest growth rate of the
-    modes the damper moves (the target, and any mode its filter couples with it), then the target's."""
+    damped modes (:func:`damped_modes`), then the target's."""
     from .stability import modes
 
     def cost(phase):
         ms = modes(params.replace(control={"damping_phase": _wrap(phase)}))
-        moved = changed_modes(ms, modes_off)
-        return (max((m.growth_rate for m in moved), default=-math.inf)
+        return (max(m.growth_rate for m in damped_modes(ms, modes_off, target))
                 + 0.01 * same_mode(ms, target).growth_rate)
 
     best = min(np.arange(-165.0, 180.1, 15.0), key=cost)
-    for step in (7.5, 3.75, 1.875):
+    for step in (7.5, 3.75, 1.875, 0.9375, 0.46875):
         best = min((best - step, best, best + step), key=cost)
     return float(_wrap(best))
 
 
-__all__ = ["PROBE_GAIN", "best_phase", "changed_modes", "commission_damper", "commissioned", "damper_sensitivity",
-           "same_mode"]
+__all__ = ["NEAR", "PROBE_GAIN", "best_phase", "changed_modes", "commission_damper", "commissioned", "damped_modes",
+           "damper_sensitivity", "same_mode"]
