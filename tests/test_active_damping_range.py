@@ -129,14 +129,15 @@ def test_uncommissioned_damper_is_refused_by_simulate():
 def test_commissioned_damper_holds_the_axle_mode_at_the_worst_points_of_the_range():
     """The issue's range at its worst points (s0 = 0.05 and 0.1, where Eq. (4)'s falling branch is steepest:
     the undamped axle mode grows at +7 to +16 1/s), the corners of k2 and the wheel inertias (×0.7, ×1.3) and
-    the nominal drive, K_d = 4000 (the scenario's): commissioned, the damped modes (the axle mode and the
+    the nominal drive, K_d = 5500 (the scenario's): commissioned, the damped modes (the axle mode and the
     filter mode it hybridises with) decay in the sampled map (delay and ZOH exact). The drivetrain-symmetric
     mode, out of the band, is not part of this (docs/foc.md, "the range")."""
     from models.analysis.damper_commissioning import damped_modes
     for s0, k2, inertia in ((0.05, 1.19e8, 54.6), (0.05, 1.7e8, 78.0), (0.05, 2.21e8, 101.4), (0.1, 1.19e8, 54.6),
                             (0.1, 2.21e8, 54.6)):
         p = loads_config("", FOC + [f"track.s0={s0}", f"drivetrain.k2={k2}", f"drivetrain.I_kl={inertia}",
-                                    f"drivetrain.I_kr={inertia}", "control.active_damping=true"])
+                                    f"drivetrain.I_kr={inertia}", "control.active_damping=true",
+                                    "control.damping_gain=5500.0"])
         off = modes(p.replace(control={"active_damping": False}))
         axle = _axle(off)
         assert axle.growth_rate > 5.0  # the point is one of the range's hard ones
