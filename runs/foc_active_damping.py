@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from models import load_config, simulate
-from models.analysis.damper_commissioning import commissioned
+from models.analysis.damper_commissioning import commissioned, damped_modes
 from models.analysis.stability import modes
 from models.output import prepare_out, write_run
 
@@ -152,7 +152,14 @@ def main(argv=None):
         for label, on in (("damper off", "false"), ("damper on", "true")):
             params = commissioned(load_config(HERE / "foc_active_damping.toml",
                                               extra + [f"control.active_damping={on}"]))
-            axle = next(m for m in modes(params) if m.name.startswith("axle"))
+            off = modes(params.replace(control={"active_damping": False}))
+            axle = next(m for m in off if m.name.startswith("axle"))
+            c = params.control
+            if c.active_damping and abs(c.damping_frequency / axle.frequency_Hz - 1) < 0.01:
+                # commissioned on the axle mode: the slower of the damped modes (the filter's can hybridise)
+                axle = max(damped_modes(modes(params), off, axle), key=lambda m: m.growth_rate)
+            else:  # the axle mode as it is (with equal axle halves the damper does not reach it)
+                axle = next(m for m in modes(params) if m.name.startswith("axle"))
             result = simulate(params, progress=False)
             write_run(out / f"{wheelset}_{label.replace(' ', '_')}", result)
             ts = result.timeseries
@@ -160,7 +167,8 @@ def main(argv=None):
             last = ts.t > ts.t[-1] - 0.1
             twist = np.ptp((ts["phi_wheel_l"] - ts["phi_wheel_r"])[last])
             F = np.mean(ts["T_creep_l"] + ts["T_creep_r"]) / params.mean_wheel_radius
-            print(f"{wheelset}, {label}: axle mode {axle.frequency_Hz:.2f} Hz, {axle.growth_rate:+.3f} 1/s; twist "
+            print(f"{wheelset}, {label}: axle (slower damped) mode {axle.frequency_Hz:.2f} Hz, "
+                  f"{axle.growth_rate:+.3f} 1/s; twist "
                   f"p-p over the last 0.1 s {1e3 * twist:.4g} mrad; mean tractive effort {F:.1f} N; "
                   f"‖i_s‖ mean {np.mean(np.hypot(ts['i_s_alpha'], ts['i_s_beta'])):.2f} A")
         figure(runs, out / f"{wheelset}.png", f"FOC base case, {wheelset.replace('_', '-')} wheelset: active "
