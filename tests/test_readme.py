@@ -221,13 +221,13 @@ def _fresh_copy(dest: Path) -> Path:
     return dest
 
 
-#: the whole README run takes about an hour on the 2-core machine (three paper studies, the TRAXX run-up, the
-#: backlash variants, two sweeps): longer than CI's budget with the suite, so it runs when asked
+#: the whole README run had not finished after 50 min on the loaded 2-core machine (three paper studies, the
+#: TRAXX run-up, the backlash variants, two sweeps): beyond CI's budget with the suite, so it runs when asked
 README_RUN = os.environ.get("WHEELSET_DRIVE_README_RUN") == "1"
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not README_RUN, reason="runs every README command (about an hour): set WHEELSET_DRIVE_README_RUN=1")
+@pytest.mark.skipif(not README_RUN, reason="runs every README command (over 50 min): set WHEELSET_DRIVE_README_RUN=1")
 def test_the_readme_runs_in_order_on_a_fresh_copy(tmp_path):
     """Every command of the README, in order, in a fresh copy, as the activated venv runs them: ``wheelset-drive``
     is this interpreter's ``-m models.cli``, ``python`` this interpreter; the set-up commands (venv, install,
