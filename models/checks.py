@@ -26,7 +26,7 @@ import numpy as np
 
 from .parameters import ConfigError, DriveParameters
 from .parameters.errors import check_flag
-from .results import run_steps
+from .results import DriveWarning, run_steps  # DriveWarning is declared with the results, imported from here too
 from .timeseries import COLUMNS, STATES
 
 RK4_REAL_LIMIT = 2.785   # |λh| on the negative real axis
@@ -61,11 +61,6 @@ PLAUSIBLE = {
     ("wheelset", "m"): (0.0, 1e4), ("vehicle", "mass"): (0.0, 5e5), ("track", "relaxation_length"): (0.0, 1.0),
     ("motor", "U"): (10.0, 3e4), ("motor", "f_supply"): (0.5, 400.0),
 }
-
-
-class DriveWarning(UserWarning):
-    """A run that will give a result, but one the user should know is doubtful: the message says why and
-    what to change. The command line prints them."""
 
 
 def rk4_amplification(z):

@@ -23,6 +23,12 @@ SPEED_LIMIT = 1.0e3    # |V| [m/s]
 #: overcurrent (desaturation) protection trips its switches at about 2-3x their rated current (cited from
 #: knowledge of IGBT gate-driver practice, not checked), so no real drive would still run there.
 OVERCURRENT_FACTOR = 3.0
+
+
+class DriveWarning(UserWarning):
+    """A run that will give a result, but one the user should know is doubtful: the message says why and
+    what to change. The command line prints them. (Declared here, beside the results, so that every room can
+    warn without importing ``models.checks``; ``models.checks.DriveWarning`` is the same class.)"""
 #: The bounds of the 16 states of ``models.timeseries.STATES``, in that order.
 STATE_LIMITS = np.array([ANGLE_LIMIT] * 4 + [OMEGA_LIMIT] * 4 + [CURRENT_LIMIT] * 4 + [TORQUE_LIMIT] * 2
                         + [np.inf, SPEED_LIMIT])

@@ -30,6 +30,7 @@ import math
 import numpy as np
 
 from .kernels import N_OUT, N_STATES, FocControl, combination, drive_plant, kernel
+from .results import OVERCURRENT_FACTOR, DriveWarning  # noqa: I001
 from .steady_state import foc_operating_point_with_notes
 
 FOC_Z_NAMES_HEAD = ("theta_clutch", "theta_axle_l", "theta_axle_r", "omega_motor", "omega_pinion", "omega_wheel_l",
@@ -396,6 +397,15 @@ def check_current_loop(params):
                f"at T_s = {s.T_s!r} s no alpha_c down to {1e-3 * s.alpha_c:.3g} rad/s is stable")
     if a_max is None:
         T_max = _largest_stable_T_s(params)
+        if T_max is None:  # neither the loop's gain nor its sampling makes it decay: not the current loop's mode
+            import warnings
+            warnings.warn(
+                f"the sampled map at the operating point has a mode at {abs(lam.imag) / (2 * math.pi):.1f} Hz growing "
+                f"at {lam.real:+.4g} 1/s (the wheels held) that no smaller supply.alpha_c and no shorter supply.T_s "
+                f"removes: not the current loop's instability (a limit active at the operating point, e.g. the "
+                f"voltage or torque envelope), so the run goes on; the overcurrent trip at "
+                f"{OVERCURRENT_FACTOR:g} × supply.i_max still stops a runaway", DriveWarning, stacklevel=3)
+            return lam.real
         allowed += (f"; at alpha_c = {s.alpha_c!r} rad/s it is stable for T_s up to {T_max:.3g} s (measured on the "
                     f"map, T_s a whole multiple of simulation.h)" if T_max is not None else "")
     raise ValueError(

@@ -76,3 +76,24 @@ def test_vehicle_refused_and_its_reference_run_cut_at_the_trip():
     limit = OVERCURRENT_FACTOR * v.axles[0].supply.i_max
     worst = np.max([np.hypot(ts.drive(n)["i_s_alpha"], ts.drive(n)["i_s_beta"]) for n in ts.drive_names], axis=0)
     assert worst[-1] > limit and np.all(worst[:-1] <= limit)
+
+
+def test_a_growing_mode_no_loop_setting_removes_is_warned_of_not_refused():
+    """Braking at 2× base speed in field weakening: the map at the operating point has a growing real mode that
+    neither a smaller alpha_c nor a shorter T_s removes (a limit active there, not the current loop): the run is
+    allowed with a warning (the Exudyn-against-reference test of this case runs it), and the trip still guards."""
+    import warnings
+
+    from models import loads_config
+    from models.checks import DriveWarning
+    from models.steady_state_sampled import check_current_loop
+    p = loads_config("", ['supply.kind="foc"', "supply.T_s=5e-4", "wheelset.Q=4.0e5", "control.antislip=false",
+                          "track.V=13.2", 'initial.state="rolling"', 'initial.currents="steady-state"',
+                          "simulation.t_end=0.3", "control.T_demand=-25000", "control.ramp_rate=1e5",
+                          "simulation.output_dt=5e-4"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        growth = check_current_loop(p)
+    assert growth > 0
+    assert any(issubclass(w.category, DriveWarning) and "not the current loop's instability" in str(w.message)
+               for w in caught)

@@ -86,7 +86,8 @@ def test_claims_matrix_command_writes_one_table(tmp_path, monkeypatch):
     assert main(["paper", "--matrix", "--solver", "reference", "--set", "simulation.t_end=0.2", "--out", str(out),
                  "--quiet", "--jobs", "1"]) == 0
     text = (out / "claims_matrix.md").read_text()
-    for name in ("paper-literal", "FOC", "asymmetric", "relaxation", "relaxation-slope", "regularized"):
+    for name in ("paper-literal", "FOC", "active damping", "asymmetric", "relaxation", "relaxation-slope",
+                 "regularized"):
         assert name in text and (out / name / "report.md").exists()
     lines = (out / "claims_matrix.csv").read_text().splitlines()
-    assert lines[0].count(",") == 6 and len(lines) == 7  # the claim and six variants; header + six claims
+    assert lines[0].count(",") == 7 and len(lines) == 7  # the claim and seven variants; header + six claims
