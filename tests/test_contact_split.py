@@ -102,3 +102,28 @@ def test_a_seven_coordinate_node_keeps_the_python_contact_with_a_note():
     d = add_drive(mbs, p, vehicle_node=(node, 0))
     assert d.creep_function == "python"
     assert any("no split" in note for note in d.notes)
+
+
+@pytest.mark.parametrize("kind, noted", [("1d", False), ("rotvec", False), ("rxyz", True), ("ep", True)])
+def test_a_body_whose_mass_matrix_depends_on_its_angles_is_noted(kind, noted):
+    """Euler angles and Euler parameters have an angle-dependent mass matrix (Exudyn then factorises the whole
+    system's mass matrix at every explicit stage: ≈ 3x the cost per drive, docs/exudyn.md); a Node1D and a
+    rotation-vector node have a constant one. Only the first two get the note."""
+    p = loads_config("", ["track.V=6.0", 'initial.state="rolling"'])
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    if kind == "1d":
+        node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialVelocities=[6.0]))
+        mbs.AddObject(ObjectMass1D(nodeNumber=node, mass=3e4))
+        spec = node
+    else:
+        if kind == "ep":
+            node = mbs.AddNode(NodeRigidBodyEP(referenceCoordinates=[0.0] * 3 + [1.0, 0, 0, 0],
+                                               initialVelocities=[6.0] + [0.0] * 6))
+        else:
+            make = {"rxyz": NodeRigidBodyRxyz, "rotvec": NodeRigidBodyRotVecLG}[kind]
+            node = mbs.AddNode(make(referenceCoordinates=[0.0] * 6, initialVelocities=[6.0, 0, 0, 0, 0, 0]))
+        mbs.AddObject(ObjectRigidBody(nodeNumber=node, mass=3e4, inertia=[1e4, 1e4, 1e4, 0, 0, 0]))
+        spec = (node, 0)
+    d = add_drive(mbs, p, vehicle_node=spec, sensors=False)
+    assert any("mass matrix depends on its angles" in note for note in d.notes) == noted, d.notes

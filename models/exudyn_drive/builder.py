@@ -85,9 +85,32 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
         _add_sensors(mbs, params, items)
         if has_mesh(params.drivetrain):
             add_gear_sensors(mbs, items)
+    _note_state_dependent_mass(mbs, items, (vehicle, mount_spec))
     mbs.variables.setdefault(DRIVES_KEY, []).append(name)
     items.item_names = sorted(n for n in _item_names(mbs) if n.startswith(name + "."))
     return items
+
+
+#: Rigid-body node types whose mass matrix depends on the node's angles (docs/exudyn.md, issue 23)
+STATE_DEPENDENT_MASS_NODES = ("RigidBodyRxyz", "RigidBodyEP")
+
+
+def _note_state_dependent_mass(mbs, items, specs):
+    """Say in ``items.notes`` when the vehicle node or the mount is an Euler-angle / Euler-parameter body: its
+    mass matrix depends on its angles, so Exudyn's explicit solvers build and factorise the whole system's
+    mass matrix at every stage (a drive then costs ≈ 3× one on a ``NodeRigidBodyRotVecLG`` under RK44,
+    docs/exudyn.md); the results do not change."""
+    for spec in specs:  # (node, coordinate, size) of the vehicle node and of the mount, or None
+        if spec is None:
+            continue
+        node = spec[0]
+        kind = str(mbs.GetNode(node).get("nodeType", ""))
+        if kind in STATE_DEPENDENT_MASS_NODES:
+            items.notes.append(f"node {int(node)} is a Node{kind} (its mass matrix depends on its angles): Exudyn's "
+                               f"explicit solvers factorise the whole system's mass matrix at every stage, about 3x "
+                               f"the cost per drive of a NodeRigidBodyRotVecLG under RK44 (docs/exudyn.md); "
+                               f"implicit solvers and the results are not affected")
+            break
 
 
 def _check_forms(gear, creep_function, motor):

@@ -9,7 +9,7 @@ import exudyn as exu
 import exudyn.solver  # noqa: F401  (attaches ComputeLinearizedSystem, ... to MainSystem)
 
 from ..contact import contact_tables
-from .items import _coordinate
+from .sensors import creep_torques_now
 
 OVT = exu.OutputVariableType
 
@@ -39,31 +39,14 @@ def settings_for(items):
 
 
 def drive_tractive_force(mbs, items):
-    """The drive's tractive force Σ T_i/r_i [N] at the system's current state (creep torques from the
-    creep node with relaxation, else from the laws at the current wheel loads)."""
+    """The drive's tractive force Σ T_i/r_i [N] at the system's current state: the creep torques of
+    ``creep_torques_now`` (the creep node with relaxation, else the laws at the current wheel loads) over
+    the wheel radii."""
     ct = items.tables
     if ct is None:
         ct = items.tables = contact_tables(items.params)
-    get = mbs.GetNodeOutput
-    if "creep" in items.nodes:
-        T = get(items.nodes["creep"], OVT.Coordinates_t)
-        return float(T[0]) / ct.r_l + float(T[1]) / ct.r_r
-    from ..compiled import creep_torque_vector
-    if items.vehicle is not None:
-        node, coord, _ = items.vehicle
-        x = _coordinate(get(node, OVT.Coordinates), coord)
-        V = _coordinate(get(node, OVT.Coordinates_t), coord)
-    else:
-        t = mbs.systemData.GetTime()
-        V = items.params.V
-        x = V * t
-    F = 0.0
-    for side, part, r, N0 in ((0, "wheel_l", ct.r_l, ct.N_l), (1, "wheel_r", ct.r_r, ct.N_r)):
-        w = _coordinate(get(items.nodes[part], OVT.Coordinates_t), items.wheel_coordinates.get(part, 0))
-        T = float(creep_torque_vector(side, np.array([w]), np.array([V]), np.array([x]), ct)[0])
-        N = items.N_now[side] if items.N_now is not None else N0
-        F += T * (N / N0) / r
-    return F
+    T_l, T_r = creep_torques_now(mbs, items)
+    return T_l / ct.r_l + T_r / ct.r_r
 
 
 def linearized_mechanics(mbs, items, params, include_creep=False):

@@ -168,7 +168,7 @@ def creep_torques_now(mbs, items):
         x = V * mbs.systemData.GetTime()
     out = []
     for side, part, N0 in ((0, "wheel_l", ct.N_l), (1, "wheel_r", ct.N_r)):
-        w = _coordinate(get(items.nodes[part], OVT.Coordinates_t), items.wheel_coordinates[part])
+        w = _coordinate(get(items.nodes[part], OVT.Coordinates_t), items.wheel_coordinates.get(part, 0))
         T = float(creep_torque_vector(side, np.array([w]), np.array([V]), np.array([x]), ct)[0])
         out.append(T * (items.N_now[side] / N0 if items.N_now is not None else 1.0))
     return tuple(out)
