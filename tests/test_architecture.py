@@ -1,6 +1,7 @@
 """The layout's rules, read from the source: no import cycle, and no layer importing one above it
 (docs/architecture.md). Every import counts, also those inside functions."""
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -95,7 +96,9 @@ def _imports(name, path, known, exports):
     return found
 
 
+@functools.lru_cache(maxsize=None)
 def _graph():
+    """{module: the project modules it imports}, built once per session (every parametrized test reads it)."""
     known = _modules()
     exports = {}
     return {name: _imports(name, path, known, exports) for name, path in known.items()}
