@@ -1,5 +1,6 @@
 """Writing results to disk: one run's folder, output-folder checks and atomic writes. Used by the
-commands and by the studies; it knows nothing of the command line."""
+commands and by the studies; it knows nothing of the command line, but for the two options the example scripts
+in ``runs/`` share (``add_out_options``, ``script_out``)."""
 from __future__ import annotations
 
 import errno
@@ -215,3 +216,31 @@ def short_hash(spec) -> str:
     default folder after what was run, so that the same run finds its folder again."""
     import hashlib
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode("utf-8")).hexdigest()[:8]
+
+
+def add_out_options(parser, base) -> None:
+    """Add ``--out`` and ``--force`` to an example script's ``argparse`` parser, as the commands have them:
+    without ``--out`` the script writes to ``base`` (``out/<script>``), numbered -2, -3, ... where it holds a
+    result (``default_out``); an explicit non-empty ``--out`` is refused unless ``--force``. ``script_out``
+    reads them."""
+    parser.add_argument("--out", metavar="DIR", help=f"output folder (default: {base}, numbered -2, -3, ... if it "
+                                                     f"holds a result); must be new or empty")
+    parser.add_argument("--force", action="store_true", help="write into a non-empty output folder")
+    parser.set_defaults(out_base=str(base))
+
+
+def script_out(parser, args, inputs=()) -> Path:
+    """The output folder of an example script whose ``parser`` has ``add_out_options``: ``--out``, or the
+    numbered default. Checked as the commands check theirs (``prepare_out``, the same words), before any work:
+    a refusal is the parser's error (exit 2). Created (so that a second run started meanwhile takes the next
+    number) and said first: "output folder: ..."."""
+    base = Path(args.out_base)
+    try:
+        out = Path(args.out) if args.out else default_out(base, args.force)
+        prepare_out(out, args.force, inputs=inputs)
+    except ConfigError as exc:
+        parser.error(str(exc))
+    out.mkdir(parents=True, exist_ok=True)
+    held = f", as {base} holds an earlier result" if not args.out and out != base else ""
+    print(f"output folder: {out}{held}" + ("" if args.out else " (--out DIR to choose)"), flush=True)
+    return out

@@ -3,7 +3,7 @@ backlash"): each variant of Table 3 with the paper's rigid gear and with the com
 runs/backlash.toml (a gap, a contact stiffness from ISO 6336's c_γ, contact damping), and with that mesh
 without its gap (the same k_c and c_c, backlash 0: what the gap itself changes); reference solver.
 
-    python runs/backlash_variants.py [--out out/backlash] [--force] [--backlash-mm 0.3]
+    python runs/backlash_variants.py [--out DIR] [--force] [--backlash-mm 0.3]
 
 Two runs per variant and gear: the paper's 1-s direct-on-line start (Table 3's energy, the twist at t_k = 1 s:
 the paper's reading) and the saturated limit cycle, started at the operating point and run 6 s
@@ -12,7 +12,8 @@ twist amplitude and frequency, the mesh torque's range and how often it reverses
 share of time in the gap, the axle torque, and the axle mode's growth rate from the eigenvalues
 (``models.analysis.paper.axle_growth_rate``: with the mesh in contact at the operating point, k_c in series) and
 the drivetrain-symmetric mode's (the one the gear wheel takes part in).
-Writes ``backlash_variants.csv``, ``backlash_variants.png`` and ``backlash_variants.md`` to ``--out``.
+Writes ``backlash_variants.csv``, ``backlash_variants.png`` and ``backlash_variants.md`` to ``--out`` (default
+out/backlash, numbered -2, -3, ... where it holds a result).
 """
 import argparse
 import sys
@@ -24,7 +25,7 @@ from models import load_config, loads_config, simulate
 from models.analysis.merit import peak
 from models.analysis import stability
 from models.analysis.paper import axle_growth_rate, hann_spectrum, paper_variants, saturation_run
-from models.output import prepare_out
+from models.output import add_out_options, script_out
 from models.timeseries import twist_amplitude
 
 HERE = Path(__file__).resolve().parent
@@ -127,21 +128,18 @@ def report(path, rows, label):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/backlash")
-    ap.add_argument("--force", action="store_true")
+    add_out_options(ap, "out/backlash")
     ap.add_argument("--backlash-mm", type=float, default=None,
                     help="circumferential backlash at the gear wheel's pitch circle [mm] (default: runs/backlash.toml)")
     args = ap.parse_args(argv)
-    out = Path(args.out)
     mesh = load_config(HERE / "backlash.toml")
     if args.backlash_mm is not None:  # refused here, before any run, if negative (drivetrain.backlash >= 0)
         mesh = mesh.replace(drivetrain=dict(backlash=args.backlash_mm * 1e-3 / PITCH_RADIUS_M))
-    prepare_out(out, args.force)
+    out = script_out(ap, args, inputs=[HERE / "backlash.toml"])
     d = mesh.drivetrain
     label = (f"k_c = {d.mesh_stiffness:.3g} Nm/rad, backlash {d.backlash * 1e3:.3g} mrad "
              f"({d.backlash * PITCH_RADIUS_M * 1e3:.3g} mm at r_2 = {PITCH_RADIUS_M} m), c_c = {d.mesh_damping:.3g} Nms/rad")
     rigid = loads_config("")
-    out.mkdir(parents=True, exist_ok=True)
     rows, runs = [], {}
     for name, overrides in paper_variants():
         for gear, base in (("rigid", rigid), ("mesh, no gap", mesh.replace(drivetrain=dict(backlash=0.0))),

@@ -7,7 +7,7 @@ on its bogie. ``linearize(mbs, drives)`` gives the mechanical modes from Exudyn'
 coupled modes with the motors in the synchronous frame; the script compares both with the hand-built block
 matrices of ``models.bogie_reference`` and writes the modes.
 
-    python runs/example_bobo_rods.py [--body 1d|3d] [--V 10] [--out out/example_bobo_rods]
+    python runs/example_bobo_rods.py [--body 1d|3d] [--V 10] [--out DIR] [--force]
 """
 import argparse
 import csv
@@ -25,6 +25,7 @@ from models import load_config
 from models.bogie_reference import bogie_block_matrices, electromechanical_matrix, frequencies
 from models.exudyn_drive import add_drive, linearize
 from models.initial import initial_state
+from models.output import add_out_options, script_out
 
 HERE = Path(__file__).resolve().parent
 M_BODY, M_BOGIES = 60e3, (12e3, 13e3)           # kg: an assumed car body and two bogie frames
@@ -65,10 +66,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--body", choices=("1d", "3d"), default="1d", help="the car body: a 1D mass or a 3D rigid body")
     ap.add_argument("--V", type=float, default=10.0, help="vehicle speed [m/s] (default 10)")
-    ap.add_argument("--out", default="out/example_bobo_rods", help="output folder")
+    add_out_options(ap, "out/example_bobo_rods")
     args = ap.parse_args(argv)
     if not args.V > 0:
         ap.error(f"--V = {args.V}: must be > 0")
+    out = script_out(ap, args, inputs=[HERE / "base.toml"])
     params = [load_config(HERE / "base.toml", [f"track.V={args.V}"] + o) for o in DIFFER]
     SC, mbs, drives = build(params, args.V, args.body)
     lin = linearize(mbs, drives)
@@ -88,8 +90,6 @@ def main(argv=None):
               f"{np.max(np.abs(f[:, 0] - ref[:, 0])):.2e} Hz, {np.max(np.abs(f[:, 1] - ref[:, 1])):.2e} 1/s")
     if lin.free:
         print(f"free coordinates dropped: {', '.join(lin.free)}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     with open(out / "modes.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["label", "frequency_Hz", "growth_rate_1_per_s", "damping_ratio"])

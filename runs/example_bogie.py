@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from models import load_config  # noqa: E402
 from models.exudyn_drive import add_drive, add_vehicle_mass, settings_for, timeseries_from_sensors  # noqa: E402
-from models.output import default_out, prepare_out  # noqa: E402
+from models.output import add_out_options, script_out  # noqa: E402
 from models.timeseries import dominant_frequency  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -28,11 +28,11 @@ HERE = Path(__file__).resolve().parent
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--t-end", type=float, default=1.0, help="simulated time [s] (default 1)")
-    ap.add_argument("--out", help="output folder (default out/example_bogie, numbered -2, -3, ... where it holds a result)")
-    ap.add_argument("--force", action="store_true", help="write into a non-empty --out")
+    add_out_options(ap, "out/example_bogie")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
+    out = script_out(ap, args, inputs=[HERE / "base.toml"])  # before the run: never over an earlier result
     common = [f"simulation.t_end={args.t_end}", 'initial.currents="steady-state"', "simulation.output_dt=2e-4"]
     front = load_config(HERE / "base.toml", common)
     rear = load_config(HERE / "base.toml", common + ["drivetrain.k2=2e7", "drivetrain.k3=2e7"])
@@ -55,10 +55,6 @@ def main(argv=None):
     ss.solution.sensors.writePeriod = front.simulation.output_dt
     mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.RK44)
 
-    out = Path(args.out) if args.out else default_out(Path("out/example_bogie"), args.force)
-    prepare_out(out, args.force)
-    print(f"output folder: {out}", flush=True)
-    out.mkdir(parents=True, exist_ok=True)
     series = {}
     fig, ax = plt.subplots(3, 1, figsize=(7, 7), sharex=True, constrained_layout=True)
     for d in drives:

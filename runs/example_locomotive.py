@@ -4,7 +4,7 @@ Runs ``runs/locomotive_bobo.toml`` (docs/vehicle.md) with ``models.vehicle`` and
 each axle's creep and each axle's wheel load: the wet axle (axle 3, the rear bogie's leading axle) creeps
 more, and under traction the leading axle of each bogie is unloaded.
 
-    python runs/example_locomotive.py [--solver exudyn-rk4] [--t-end 1] [--out out/example_locomotive]
+    python runs/example_locomotive.py [--solver exudyn-rk4] [--t-end 1] [--out DIR] [--force]
 """
 import argparse
 from pathlib import Path
@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from models import simulate  # noqa: E402
+from models.output import add_out_options, script_out  # noqa: E402
 from models.vehicle import load_vehicle_config  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -25,15 +26,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--solver", default="exudyn-rk4", choices=("exudyn-rk4", "exudyn-implicit", "reference"))
     ap.add_argument("--t-end", type=float, default=1.0, help="simulated time [s] (default 1)")
-    ap.add_argument("--out", default="out/example_locomotive", help="output folder")
+    add_out_options(ap, "out/example_locomotive")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
     vehicle = load_vehicle_config(HERE / "locomotive_bobo.toml", [f"simulation.t_end={args.t_end}"])
+    out = script_out(ap, args, inputs=[HERE / "locomotive_bobo.toml"])  # before the run
     result = simulate(vehicle, args.solver, progress=False)
     ts = result.timeseries
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     ts.write_csv(out / "timeseries.csv")
     t = ts.t
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True, constrained_layout=True)

@@ -26,7 +26,7 @@ from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeRigid, NodePointGro
 from models import load_config
 from models.exudyn_drive import add_drive, settings_for, timeseries_from_sensors
 from models.initial import initial_state
-from models.output import default_out, prepare_out
+from models.output import add_out_options, script_out
 
 HERE = Path(__file__).resolve().parent
 BODY_MASS = 20.0e3          # kg, the car body's share of this wheelset
@@ -95,18 +95,14 @@ def run(params, rigid=True):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--t-end", type=float, default=0.5, help="simulated time [s] (default 0.5)")
-    ap.add_argument("--out", help="output folder (default out/example_rigid_body, numbered -2, -3, ... where it holds a result)")
-    ap.add_argument("--force", action="store_true", help="write into a non-empty --out")
+    add_out_options(ap, "out/example_rigid_body")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error(f"--t-end = {args.t_end}: must be > 0")
+    out = script_out(ap, args, inputs=[HERE / "base.toml"])  # before the run: never over an earlier result
     params = load_config(HERE / "base.toml", [f"simulation.t_end={args.t_end}", 'initial.currents="steady-state"',
                                               'track.adhesion="polach-dry"', "track.creep_regularization=0.002"])
     ts = run(params)
-    out = Path(args.out) if args.out else default_out(Path("out/example_rigid_body"), args.force)
-    prepare_out(out, args.force)
-    print(f"output folder: {out}", flush=True)
-    out.mkdir(parents=True, exist_ok=True)
     ts.write_csv(out / "timeseries.csv")
     tail = ts["twist"][int(0.8 * len(ts)):]
     print(f"V: {ts['V'][0]:.4f} -> {ts['V'][-1]:.4f} m/s, twist amplitude (last 20 %) "

@@ -5,7 +5,7 @@ real mass: a Node1D whose coordinate is the vehicle position [m]. The drive's cr
 a running resistance holds it back, and V(t) in the creep law is that node's velocity. As the
 vehicle accelerates, the creep falls and the operating point moves along the adhesion curve.
 
-    python runs/example_vehicle_mass.py [--t-end 3] [--mass 20000] [--out out/example_vehicle_mass]
+    python runs/example_vehicle_mass.py [--t-end 3] [--mass 20000] [--out DIR] [--force]
 
 The steps are those of any Exudyn script: build, add, assemble, solve, evaluate.
 """
@@ -22,6 +22,7 @@ from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate, Node1D, O
 
 from models import load_config  # noqa: E402
 from models.exudyn_drive import add_drive, timeseries_from_sensors  # noqa: E402
+from models.output import add_out_options, script_out  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 
@@ -31,11 +32,12 @@ def main(argv=None):
     ap.add_argument("--t-end", type=float, default=3.0, help="simulated time [s] (default 3)")
     ap.add_argument("--mass", type=float, default=20e3, help="vehicle mass per driven wheelset [kg] (default 20 t)")
     ap.add_argument("--resistance", type=float, default=5e3, help="running resistance [N] (default 5 kN)")
-    ap.add_argument("--out", default="out/example_vehicle_mass", help="output folder")
+    add_out_options(ap, "out/example_vehicle_mass")
     args = ap.parse_args(argv)
     if not args.t_end > 0 or not args.mass > 0 or args.resistance < 0:
         ap.error(f"--t-end ({args.t_end}) and --mass ({args.mass}) must be > 0, --resistance "
                  f"({args.resistance}) >= 0")
+    out = script_out(ap, args, inputs=[HERE / "base.toml"])  # before the run: never over an earlier result
 
     params = load_config(HERE / "base.toml", [f"simulation.t_end={args.t_end}",
                                               'initial.currents="steady-state"'])
@@ -69,8 +71,6 @@ def main(argv=None):
     # 4. evaluate: the drive's time series plus the vehicle speed
     ts, E_el = timeseries_from_sensors(mbs, drive)  # the drive's sensors; V(t) enters the creep columns
     speed = mbs.GetSensorStoredData(s_speed)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     ts.write_csv(out / "timeseries.csv")
 
     fig, ax = plt.subplots(3, 1, figsize=(7, 7), sharex=True, constrained_layout=True)

@@ -1,7 +1,7 @@
 """runs/foc_active_damping.toml with and without the active damper, on the paper's symmetric wheelset and with
 the gear off-centre, and one figure per wheelset (docs/foc.md, "Active damping").
 
-    python runs/foc_active_damping.py [--out out/foc_active_damping] [--force] [--robustness]
+    python runs/foc_active_damping.py [--out DIR] [--force] [--robustness]
 
 Each run starts at the sampled drive's operating point with a 1e-4 rad twist seed. Writes each run's folder
 and ``<wheelset>.png``: the axle twist φ_wheel_l − φ_wheel_r, the left axle half's torque, T_ref and the
@@ -23,7 +23,7 @@ import numpy as np
 from models import load_config, simulate
 from models.analysis.damper_commissioning import commissioned, damped_modes
 from models.analysis.stability import modes
-from models.output import prepare_out, write_run
+from models.output import add_out_options, script_out, write_run
 
 HERE = Path(__file__).resolve().parent
 WHEELSETS = {"symmetric": ["drivetrain.k2=6.9e7", "drivetrain.k3=6.9e7"], "off_centre": []}
@@ -140,13 +140,11 @@ def figure(runs, path, title):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/foc_active_damping", help="output folder")
-    ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    add_out_options(ap, "out/foc_active_damping")
     ap.add_argument("--robustness", action="store_true", help="also the range study (robustness.csv, ≈ 35 min on "
                     "a loaded machine): s0 × k2 × wheel inertias, the fixed and the commissioned damper")
     args = ap.parse_args(argv)
-    out = Path(args.out)
-    prepare_out(out, args.force, inputs=[HERE / "foc_active_damping.toml"])
+    out = script_out(ap, args, inputs=[HERE / "foc_active_damping.toml"])
     for wheelset, extra in WHEELSETS.items():
         runs = {}
         for label, on in (("damper off", "false"), ("damper on", "true")):

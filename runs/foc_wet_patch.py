@@ -1,6 +1,6 @@
 """runs/foc_wet_patch.toml with and without anti-slip, and one figure comparing them (docs/foc.md).
 
-    python runs/foc_wet_patch.py [--out out/foc_wet_patch] [--force]
+    python runs/foc_wet_patch.py [--out DIR] [--force]
 
 A 20 t vehicle runs up from standstill under field-oriented control and crosses 20 m of wet rail. Without
 anti-slip the torque demand exceeds the wet adhesion and the wheels slip away from the vehicle; with it the
@@ -19,7 +19,7 @@ import numpy as np
 from electric.traction_control import TO_TCMD, TractionController
 from models import load_config, simulate
 from models.analysis.figures import compare
-from models.output import default_out, prepare_out, write_run
+from models.output import add_out_options, script_out, write_run
 
 HERE = Path(__file__).resolve().parent
 PATCH = (4.0, 24.0)  # the wet patch [m], foc_wet_patch.toml
@@ -72,13 +72,9 @@ def patch_report(ts, params, settle=0.5):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", help="output folder (default out/foc_wet_patch, numbered -2, -3, ... where it holds a "
-                                   "result)")
-    ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    add_out_options(ap, "out/foc_wet_patch")
     args = ap.parse_args(argv)
-    out = Path(args.out) if args.out else default_out(Path("out/foc_wet_patch"), args.force)
-    print(f"output folder: {out}", flush=True)
-    prepare_out(out, args.force, inputs=[HERE / "foc_wet_patch.toml"])
+    out = script_out(ap, args, inputs=[HERE / "foc_wet_patch.toml"])
     runs = {}
     for label, antislip in (("anti-slip on", "true"), ("anti-slip off", "false")):
         params = load_config(HERE / "foc_wet_patch.toml", [f"control.antislip={antislip}", "simulation.output_dt=5e-4"])

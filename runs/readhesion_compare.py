@@ -1,7 +1,7 @@
 """The threshold anti-slip against the peak-seeking re-adhesion (issue 21, item 1; docs/foc.md, "Peak-seeking
 re-adhesion"), on the wet patch and on a track where the adhesion peak moves (dry → wet → contaminated → dry).
 
-    python runs/readhesion_compare.py [--out out/readhesion] [--force] [--only wet_patch|moving_peak|runup_wet_patch]
+    python runs/readhesion_compare.py [--out DIR] [--force] [--only wet_patch|moving_peak|runup_wet_patch]
                                        [--set section.key=value ...]
 
 Each scenario (runs/readhesion_<name>.toml) runs with ``control.readhesion = "threshold"`` and ``"peak"``; one
@@ -22,7 +22,7 @@ import numpy as np
 
 from models import load_config, simulate
 from models.contact import WheelLaws
-from models.output import prepare_out, write_run
+from models.output import add_out_options, script_out, write_run
 
 HERE = Path(__file__).resolve().parent
 SCENARIOS = ("wet_patch", "moving_peak", "runup_wet_patch")
@@ -114,15 +114,13 @@ def figure(runs, params, path, title):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/readhesion", help="output folder (default out/readhesion)")
-    ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    add_out_options(ap, "out/readhesion")
     ap.add_argument("--only", choices=SCENARIOS, help="one scenario only")
     ap.add_argument("--set", action="append", default=[], metavar="section.key=value",
                     help='override a parameter of every run (TOML values, e.g. track.relaxation=\'"constant"\')')
     args = ap.parse_args(argv)
-    out = Path(args.out)
     names = (args.only,) if args.only else SCENARIOS
-    prepare_out(out, args.force, inputs=[HERE / f"readhesion_{n}.toml" for n in names])
+    out = script_out(ap, args, inputs=[HERE / f"readhesion_{n}.toml" for n in names])
     for name in names:
         toml = HERE / f"readhesion_{name}.toml"
         runs = {}

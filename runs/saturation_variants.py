@@ -1,6 +1,6 @@
 """What main-flux saturation changes in the paper's seven variants (issue 22, item 5; docs/saturation.md).
 
-    python runs/saturation_variants.py --out out/saturation [--force] [--config runs/saturation.toml]
+    python runs/saturation_variants.py [--out DIR] [--force] [--config runs/saturation.toml]
                                        [--knee 0.7] [--t-end 1.0]
 
 Each of the paper's seven variants (Table 3: k2 = k3 and c2 = c3) runs twice with the reference RK4 (equal
@@ -22,7 +22,7 @@ import numpy as np
 from models import load_config, loads_config, simulate
 from models.analysis.paper import paper_variants
 from models.analysis.stability import axle_mode, modes
-from models.output import prepare_out
+from models.output import add_out_options, script_out
 from models.steady_state import operating_point
 from models.timeseries import twist_amplitude
 
@@ -101,8 +101,7 @@ def figure(base_runs, rows, I0, path):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", required=True, help="output folder")
-    ap.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    add_out_options(ap, "out/saturation")
     ap.add_argument("--config", default=str(HERE / "saturation.toml"), help="the curve's TOML (its [motor])")
     ap.add_argument("--knee", type=float, help="instead: frohlich_curve with its knee at KNEE·I0 (0 < KNEE <= 3)")
     ap.add_argument("--t-end", type=float, default=1.0, help="t_k [s] (default 1.0, the paper's)")
@@ -115,9 +114,7 @@ def main(argv=None):
         curved = base.replace(motor=dict(saturation="curve", i_m_curve=cur, psi_m_curve=flux))
     else:
         curved = base.replace(motor=load_config(args.config).motor)  # the curve checked here, before any run
-    out = Path(args.out)
-    prepare_out(out, args.force, inputs=[args.config])
-    out.mkdir(parents=True, exist_ok=True)
+    out = script_out(ap, args, inputs=[args.config])
     rows, base_runs = [], {}
     for name, overrides in paper_variants():
         for motor, p in (("linear", base), ("curve", curved)):

@@ -2,7 +2,7 @@
 runs/foc_wet_patch.toml (anti-slip on) with the constant creep-force lag and with the lag that follows the law
 (``track.relaxation = "slope"``), their numbers, one figure, and the linearization at standstill.
 
-    python runs/standstill_lag.py [--out out/standstill_lag] [--eigen-only]
+    python runs/standstill_lag.py [--out DIR] [--force] [--eigen-only]
 
 The linearization: the drivetrain with the motor torque as a source (under FOC the current loop holds it),
 both wheels at creep s on the v_min floor (V = 0), the creep torques lagged; its oscillatory eigenvalues for
@@ -16,6 +16,7 @@ import numpy as np
 from models import load_config, simulate
 from models.contact import origin_slope, regularized_slope, slope_relaxation_length
 from models.drivetrain import drivetrain_constants
+from models.output import add_out_options, script_out
 
 HERE = Path(__file__).resolve().parent
 CONFIG = HERE / "foc_wet_patch.toml"
@@ -76,9 +77,10 @@ def window_numbers(ts):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/standstill_lag", help="output folder (default out/standstill_lag)")
-    ap.add_argument("--eigen-only", action="store_true", help="only the linearization's table")
+    add_out_options(ap, "out/standstill_lag")
+    ap.add_argument("--eigen-only", action="store_true", help="only the linearization's table (writes nothing)")
     args = ap.parse_args(argv)
+    out = None if args.eigen_only else script_out(ap, args, inputs=[CONFIG])
     eigen_table(load_config(CONFIG))
     if args.eigen_only:
         return
@@ -99,8 +101,6 @@ def main(argv=None):
     ax[0].legend(loc="upper right", fontsize=8)
     ax[0].set_title("runs/foc_wet_patch.toml, anti-slip on: the first 0.6 s from standstill")
     fig.tight_layout()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     fig.savefig(out / "standstill_lag.png", dpi=110)
     print(f"written: {out}/standstill_lag.png")
 
