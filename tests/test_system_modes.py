@@ -249,6 +249,8 @@ def test_the_example_builds_links_and_writes_the_modes(tmp_path, capsys):
     assert lin.free == [f"body[{j}]" for j in range(1, 6)]
     rows = (tmp_path / "modes.csv").read_text().splitlines()
     assert rows[0].startswith("label,frequency_Hz") and any("axle1 electrical" in r for r in rows)
-    for line in text.splitlines()[:2]:  # the example's own comparison with the hand-built matrices
+    said = text.splitlines()
+    assert said[0] == f"output folder: {tmp_path}"  # said first, before the work
+    for line in said[1:3]:  # the example's own comparison with the hand-built matrices
         dev_hz = float(line.split("matrices ")[1].split(" Hz")[0])
         assert dev_hz < 1e-6
