@@ -52,6 +52,9 @@ def _guard(name):
 
 
 class _GuardModule(types.ModuleType):
+    def __repr__(self):
+        return f"<guard of module {self.__name__!r}>"
+
     def __getattr__(self, attr):
         raise WorkStarted(f"{self.__name__}.{attr} used before the output folder was checked")
 
