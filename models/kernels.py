@@ -27,34 +27,29 @@ from numba import njit
 from electric.motor import MotorConstants
 
 from . import numba_cache
-from .compiled import (coefficient_row as _coefficient_row, creep_lag_rate as _creep_lag_rate, didt as _didt,
-                       foc as _foc, law_at as _law_at, law_creep_torque as _law_creep_torque,
-                       power as _power, pwm as _pwm, resistance as _resistance, speed_reg as _speed_reg,
-                       supply as _supply, torque as _torque, traction as _traction,
-                       wheel_creep_torque as _wheel_creep_torque)
+from .compiled import (foc as _foc, law_at as _law_at, power as _power, pwm as _pwm, resistance as _resistance,
+                       supply as _supply, traction as _traction, wheel_creep_torque as _wheel_creep_torque)
+from .drive_rhs import (DRIVE_BLOCK, N_GEAR, N_Y, _drive_rhs, _mesh_rhs, _relaxation_kind,  # noqa: F401  (API)
+                        relaxation_kind)
+from .kernels_rods import rhs_vehicle_rods
 from electric.jitable import torque_capability
 
 from .contact import ContactScalars, ContactTables, contact_scalars, contact_tables, law_coefficients
 from .drivetrain import DrivetrainConstants, drivetrain_constants
-from .gear_mesh import GEAR_STATES, mesh_torque
 from .results import ANGLE_LIMIT, CURRENT_LIMIT, OMEGA_LIMIT, SPEED_LIMIT, TORQUE_LIMIT
 from .timeseries import STATES
 
 _capability = njit(torque_capability)  # compiled into the kernels that call it, like models.compiled's
-_mesh_torque = njit(inline="always")(mesh_torque)
 N_STATES = len(STATES)  # 16; y[N_STATES] is the energy accumulator
-N_Y = N_STATES + 1  # the length of a one-drive kernel's state vector
 
 #: Columns of a one-drive FOC kernel's output beyond the 16 states: the applied (commanded) stator voltage
 #: and the torque reference after anti-slip and the current limit.
 N_OUT = N_STATES + 3
 
 #: With a compliant gear mesh (``Combination.mesh``) the one-drive state has the gear wheel's angle and speed
-#: (``models.gear_mesh.GEAR_STATES``) at y[N_Y], y[N_Y + 1], after the energy; its output rows have them last.
-N_GEAR = len(GEAR_STATES)
+#: (``models.gear_mesh.GEAR_STATES``) at y[N_Y], y[N_Y + 1], after the energy; its output rows have them last
+#: (``N_GEAR``, ``N_Y``: ``models.drive_rhs``).
 
-#: Entries per drive in the vehicle kernel's state: φ1..φ4, φ̇1..φ̇4, four currents, T_l, T_r, ∫p_el dt.
-DRIVE_BLOCK = 15
 
 
 # -- what a kernel takes ---------------------------------------------------------------------------------
@@ -123,6 +118,11 @@ class VehiclePlant(NamedTuple):
     which: np.ndarray      # (n,) the axle's bogie
     n_bogie: int
     N_scale: np.ndarray    # (n, 2) the wheel loads over the static ones, updated in place every step
+    v_index: np.ndarray    # (n,) the state index of the speed of the body drive k pushes (its position one before):
+    #                        the vehicle's V, or with rods its bogie's
+    m_bogie: np.ndarray    # (n_bogie,) with rods each bogie's mass [kg] (m_v is then the car body's); else unused
+    k_rod: float           # with rods the traction rod's stiffness [N/m] and damping [N s/m]; else unused
+    c_rod: float
 
 
 class VehicleControl(NamedTuple):
@@ -161,118 +161,9 @@ def combination(params, ct=None) -> Combination:
                        params.drivetrain.mesh_stiffness is not None)
 
 
-def relaxation_kind(cs):
-    """The creep lag of a contact (``ContactTables`` or ``ContactScalars``): 0 none, 1 the constant L, 2 L following
-    the law's slope (``track.relaxation = "slope"``). A kernel's compile-time ``RELAX``, or read at run time."""
-    if cs.relaxation_length > 0.0:
-        return 2 if cs.relax_slope > 0.0 else 1
-    return 0
-
-
-_relaxation_kind = njit(inline="always")(relaxation_kind)
 
 
 # -- the right-hand side -------------------------------------------------------------------------------
-@njit(inline="always")  # inlined: the compile-time flags fold away, the constants stay in registers
-def _drive_rhs(u_alpha, u_beta, y, dy, o, x, V, d, km, ct, cs, cl, cr, N_scale_l, N_scale_r, KL, KR, PATCH, RELAX,
-               SCALED):
-    """dy/dt of one drive's 14 states ``y[o:o + 14]`` (φ1..φ4, φ̇1..φ̇4, the currents, T_l, T_r) at the vehicle's
-    position ``x`` and speed ``V``, for the stator voltage (u_alpha, u_beta). With ``SCALED`` the creep torques
-    are scaled by the wheel loads over the static ones (the vehicle's load transfer). Returns the creep torques
-    (T_l, T_r) on the wheels. ``d, km, ct, cs, cl, cr`` are a :class:`DrivePlant`'s fields, passed one by one:
-    a tuple that holds arrays (the tables), passed whole to an inlined function, is reference-counted at every
-    stage (3.7x the run time, measured)."""
-    # the law's creep torques r·μ(s, w)·N: the law kinds KL, KR, or with PATCH the law under each wheel at x from
-    # the table (written here, not in a helper: each level of inlined functions cost compile time, measured)
-    # with relaxation = "slope" the lag's rate V̄/L(s) of each wheel, from its law's slope (models.contact)
-    slope_lag = RELAX == 2
-    rate_l = rate_r = 0.0
-    if PATCH:
-        law_l = _law_at(x, ct.law_l, ct.seg_start, ct.seg_end, ct.seg_law_l)
-        law_r = _law_at(x, ct.law_r, ct.seg_start, ct.seg_end, ct.seg_law_r)
-        Ts_l = _wheel_creep_torque(law_l, cs.r_l, cs.N_l, y[o + 6], V, ct)
-        Ts_r = _wheel_creep_torque(law_r, cs.r_r, cs.N_r, y[o + 7], V, ct)
-        if slope_lag:
-            rate_l = _creep_lag_rate(ct.kinds[law_l], _coefficient_row(ct.coeffs, law_l), cs.r_l, y[o + 6], V,
-                                     cs.relaxation_length, ct.slope0[law_l], cs.relax_floor, cs.s_reg, cs.v_min)
-            rate_r = _creep_lag_rate(ct.kinds[law_r], _coefficient_row(ct.coeffs, law_r), cs.r_r, y[o + 7], V,
-                                     cs.relaxation_length, ct.slope0[law_r], cs.relax_floor, cs.s_reg, cs.v_min)
-    else:
-        Ts_l = _law_creep_torque(KL, cl, cs.r_l, cs.N_l, y[o + 6], V, cs.s_reg, cs.v_min)
-        Ts_r = _law_creep_torque(KR, cr, cs.r_r, cs.N_r, y[o + 7], V, cs.s_reg, cs.v_min)
-        if slope_lag:
-            rate_l = _creep_lag_rate(KL, cl, cs.r_l, y[o + 6], V, cs.relaxation_length, cs.slope0_l, cs.relax_floor,
-                                     cs.s_reg, cs.v_min)
-            rate_r = _creep_lag_rate(KR, cr, cs.r_r, y[o + 7], V, cs.relaxation_length, cs.slope0_r, cs.relax_floor,
-                                     cs.s_reg, cs.v_min)
-    if SCALED:
-        Ts_l = N_scale_l * Ts_l
-        Ts_r = N_scale_r * Ts_r
-    if RELAX:
-        # (L/V̄)·dT/dt + T = r·μ·N: the creep torque lags the creep
-        if not slope_lag:
-            rate_l = rate_r = _speed_reg(V, cs.v_min) / cs.relaxation_length
-        T_l = y[o + 12]
-        T_r = y[o + 13]
-        dy[o + 12] = rate_l * (Ts_l - T_l)
-        dy[o + 13] = rate_r * (Ts_r - T_r)
-    else:
-        T_l = Ts_l
-        T_r = Ts_r
-        dy[o + 12] = 0.0
-        dy[o + 13] = 0.0
-    phi_rotor, phi_pinion, phi_wheel_l, phi_wheel_r = y[o], y[o + 1], y[o + 2], y[o + 3]  # φ1..φ4
-    om_rotor, om_pinion, om_wheel_l, om_wheel_r = y[o + 4], y[o + 5], y[o + 6], y[o + 7]  # φ̇1..φ̇4
-    # Eq. (1): I·φ̈ = M_drive − M_creep − K·φ − C·φ̇, each row's K·φ + C·φ̇ summed term by term in the order of
-    # the matrix product (the oracle's, tests/oracle_kernels.py), the negative entries of K and C added as
-    # positive ones subtracted: the same numbers bit for bit
-    M = 0.0 - (d.k1 * phi_rotor + d.c1 * om_rotor)  # rotor: the clutch
-    M += d.k1 * phi_pinion + d.c1 * om_pinion
-    M += _torque(y[o + 8], y[o + 9], y[o + 10], y[o + 11], km)  # M_s, Eq. (6)
-    dy[o + 4] = d.inv_I_rotor * M
-    M = 0.0 + (d.k1 * phi_rotor + d.c1 * om_rotor)  # pinion: the clutch and both axle halves through the gear
-    M -= d.k_pinion * phi_pinion + d.c_pinion * om_pinion
-    M += d.chi_k2 * phi_wheel_l + d.chi_c2 * om_wheel_l
-    M += d.chi_k3 * phi_wheel_r + d.chi_c3 * om_wheel_r
-    dy[o + 5] = d.inv_I_pinion * M
-    M = 0.0 + (d.chi_k2 * phi_pinion + d.chi_c2 * om_pinion)  # left wheel: its axle half and the creep
-    M -= d.k2 * phi_wheel_l + d.c2 * om_wheel_l
-    M -= T_l
-    dy[o + 6] = d.inv_I_wheel_l * M
-    M = 0.0 + (d.chi_k3 * phi_pinion + d.chi_c3 * om_pinion)  # right wheel
-    M -= d.k3 * phi_wheel_r + d.c3 * om_wheel_r
-    M -= T_r
-    dy[o + 7] = d.inv_I_wheel_r * M
-    dy[o] = om_rotor
-    dy[o + 1] = om_pinion
-    dy[o + 2] = om_wheel_l
-    dy[o + 3] = om_wheel_r
-    d0, d1, d2, d3 = _didt(u_alpha, u_beta, y[o + 8], y[o + 9], y[o + 10], y[o + 11], om_rotor, km)  # Eq. (5)
-    dy[o + 8] = d0
-    dy[o + 9] = d1
-    dy[o + 10] = d2
-    dy[o + 11] = d3
-    return T_l, T_r
-
-
-@njit(inline="always")
-def _mesh_rhs(y, dy, d):
-    """The compliant gear mesh's share (``models.gear_mesh``), added to what :func:`_drive_rhs` gave with the
-    pinion alone (``d`` the mesh's ``DrivetrainConstants``: no axle half on the pinion): −χ·T_mesh on the pinion,
-    the axle halves' pull of the gear wheel on the wheels, and the gear wheel's own equation
-    I_g·φ̈_g = T_mesh − k2·(φ_g − φ3) − c2·(φ̇_g − φ̇3) − k3·(φ_g − φ4) − c3·(φ̇_g − φ̇4), its states y[17], y[18]."""
-    phi_gear = y[N_Y]
-    om_gear = y[N_Y + 1]
-    T_mesh = _mesh_torque(d.chi * y[1] - phi_gear, d.chi * y[5] - om_gear, d.k_mesh, d.c_mesh, d.half_backlash)
-    axle_l = d.k2 * (phi_gear - y[2]) + d.c2 * (om_gear - y[6])
-    axle_r = d.k3 * (phi_gear - y[3]) + d.c3 * (om_gear - y[7])
-    dy[5] -= d.inv_I_pinion * (d.chi * T_mesh)
-    dy[6] += d.inv_I_wheel_l * (d.k2 * phi_gear + d.c2 * om_gear)
-    dy[7] += d.inv_I_wheel_r * (d.k3 * phi_gear + d.c3 * om_gear)
-    dy[N_Y] = om_gear
-    dy[N_Y + 1] = d.inv_I_gear * (T_mesh - axle_l - axle_r)
-
-
 @njit(inline="always")
 def _rhs(u_alpha, u_beta, y, dy, d, km, ct, cs, cl, cr, KL, KR, PATCH, RELAX, VEH, MESH=False):
     """dy/dt of one drive's 16 states plus the energy accumulator (``y[16]``) into ``dy``; ``VEH``: the
@@ -359,13 +250,14 @@ def _check_finite(y):
 
 
 @njit
-def vehicle_forces(y, ct, cs, N_scale, out):
+def vehicle_forces(y, ct, cs, N_scale, v_index, out):
     """Each drive's tractive force Σ T_i/r_i [N] at the vehicle state ``y`` into ``out`` (``ct``, ``cs``,
-    ``N_scale``: the :class:`VehiclePlant`'s)."""
+    ``N_scale``, ``v_index``: the :class:`VehiclePlant`'s; drive k at the position y[v_index[k] − 1] and speed
+    y[v_index[k]] of the body it pushes)."""
     n = out.shape[0]
-    x = y[DRIVE_BLOCK * n]
-    V = y[DRIVE_BLOCK * n + 1]
     for k in range(n):
+        x = y[v_index[k] - 1]
+        V = y[v_index[k]]
         o = DRIVE_BLOCK * k
         csk = cs[k]
         if csk.relaxation_length > 0.0:
@@ -379,12 +271,13 @@ def vehicle_forces(y, ct, cs, N_scale, out):
 
 
 @njit
-def _transfer_loads(y, ct, cs, N_scale, N0, transfer, which, forces, fb, res_a, res_b, res_c, res_trailing, v_min):
+def _transfer_loads(y, ct, cs, N_scale, v_index, N0, transfer, which, forces, fb, res_a, res_b, res_c, res_trailing,
+                    v_min):
     """The wheel loads (``N_scale``, over the static ``N0``) from the tractive forces and the running resistances
-    at the step's start, at the loads of the step before, held over the step (as the Exudyn model's transfer
-    function)."""
+    (at the car body's speed y[DRIVE_BLOCK·n + 1]) at the step's start, at the loads of the step before, held over
+    the step (as the Exudyn model's transfer function)."""
     n = forces.shape[0]
-    vehicle_forces(y, ct, cs, N_scale, forces)
+    vehicle_forces(y, ct, cs, N_scale, v_index, forces)
     V = y[DRIVE_BLOCK * n + 1]
     R_trailing = _resistance(V, res_trailing[0], res_trailing[1], res_trailing[2], v_min)
     R_locomotive = _resistance(V, res_a, res_b, res_c, v_min) - R_trailing
@@ -402,18 +295,18 @@ def _transfer_loads(y, ct, cs, N_scale, N0, transfer, which, forces, fb, res_a, 
 
 
 @njit
-def _vehicle_control(step, t, h, y, km, foc, n_sub, chi, cps, fstates, fouts, tps, tstates, touts, hold, use_pwm,
-                     u_dc, f_sw, volt):
-    """Each FOC drive's sample at the step's start, then each drive's stator voltage at the three stage times
-    into ``volt`` (3, n, 2): the line (Eq. 5), or the held command (with PWM the inverter's switched voltage).
-    The arguments after ``km`` are a :class:`VehicleControl`'s fields."""
+def _vehicle_control(step, t, h, y, km, v_index, foc, n_sub, chi, cps, fstates, fouts, tps, tstates, touts, hold,
+                     use_pwm, u_dc, f_sw, volt):
+    """Each FOC drive's sample at the step's start (its traction control seeing the speed y[v_index[k]] of the
+    body it pushes), then each drive's stator voltage at the three stage times into ``volt`` (3, n, 2): the line
+    (Eq. 5), or the held command (with PWM the inverter's switched voltage). The arguments after ``v_index`` are a
+    :class:`VehicleControl`'s fields."""
     n = foc.shape[0]
     for k in range(n):
         if foc[k] and step % n_sub[k] == 0:
             o = DRIVE_BLOCK * k
             T_pos, T_neg = _capability(cps[k], y[o + 4])
-            _traction(tstates[k], tps[k], chi[k] * y[o + 4], y[DRIVE_BLOCK * n + 1], touts[k], y[o + 4], T_pos,
-                      T_neg)
+            _traction(tstates[k], tps[k], chi[k] * y[o + 4], y[v_index[k]], touts[k], y[o + 4], T_pos, T_neg)
             _foc(fstates[k], cps[k], y[o + 8], y[o + 9], y[o + 4], touts[k, 0], fouts[k])
             hold[k, 0] = fouts[k, 0]
             hold[k, 1] = fouts[k, 1]
@@ -450,10 +343,11 @@ def _vehicle_row(out, row, y, plant, ctl):
 
 
 # -- the kernel factory ----------------------------------------------------------------------------------
-def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False):
+def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False, RODS=False):
     """The RK4 kernel (:func:`kernel`) of these compile-time constants: :class:`Combination`'s fields (``MESH``
     its ``mesh``), and ``VEHICLE``, several drives on one vehicle, whose laws, features and supplies are read per drive at run
-    time. ``stamp``, the package's source stamp, is in the kernel's closure: numba keys its cache index by the
+    time; ``RODS``: that vehicle's bogie frames on traction rods, each its own x, V after the car body's
+    (``models.kernels_rods``). ``stamp``, the package's source stamp, is in the kernel's closure: numba keys its cache index by the
     closure's contents, so an edit to any source file compiles the kernel anew (``models.numba_cache``)."""
 
     @njit(cache=True)
@@ -461,8 +355,10 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False):
         stamp  # a closure cell: part of numba's cache key
         if VEHICLE:
             n_drives = len(plant.drive)
-            if y.shape[0] != DRIVE_BLOCK * n_drives + 2:
-                raise ValueError("the vehicle kernel's state has DRIVE_BLOCK entries per drive, then x, V")
+            if y.shape[0] != DRIVE_BLOCK * n_drives + 2 + (2 * plant.n_bogie if RODS else 0):
+                raise ValueError("the vehicle kernel's state has DRIVE_BLOCK entries per drive, then x, V (with rods "
+                                 "then x, V of each bogie)")
+            f_bogie = np.empty(plant.n_bogie)
             volt = np.empty((3, n_drives, 2))
             forces = np.empty(n_drives)
             fb = np.empty(plant.n_bogie)
@@ -488,10 +384,12 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False):
             # the stator voltage at the three distinct stage times, computed once each
             if VEHICLE:
                 if plant.transfer.shape[0] > 0:
-                    _transfer_loads(y, plant.ct, plant.cs, plant.N_scale, plant.N0, plant.transfer, plant.which,
-                                    forces, fb, plant.res_a, plant.res_b, plant.res_c, plant.res_trailing, plant.v_min)
-                _vehicle_control(step, t, h, y, plant.km, ctl.foc, ctl.n_sub, ctl.chi, ctl.cps, ctl.fstates, ctl.fouts,
-                                 ctl.tps, ctl.tstates, ctl.touts, ctl.hold, ctl.use_pwm, ctl.u_dc, ctl.f_sw, volt)
+                    _transfer_loads(y, plant.ct, plant.cs, plant.N_scale, plant.v_index, plant.N0, plant.transfer,
+                                    plant.which, forces, fb, plant.res_a, plant.res_b, plant.res_c, plant.res_trailing,
+                                    plant.v_min)
+                _vehicle_control(step, t, h, y, plant.km, plant.v_index, ctl.foc, ctl.n_sub, ctl.chi, ctl.cps,
+                                 ctl.fstates, ctl.fouts, ctl.tps, ctl.tstates, ctl.touts, ctl.hold, ctl.use_pwm,
+                                 ctl.u_dc, ctl.f_sw, volt)
             elif FOC:
                 if step % n_sub == 0:
                     # the controller samples the step's start: traction control (wheel speed χ·ω_motor, V), then
@@ -520,7 +418,12 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False):
             for i in range(n):
                 tmp[i] = y[i]
             for stage in range(4):
-                if VEHICLE:
+                if VEHICLE and RODS:
+                    rhs_vehicle_rods(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive,
+                                     plant.km, plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a, plant.res_b,
+                                     plant.res_c, plant.v_min, plant.which, plant.m_bogie, plant.k_rod, plant.c_rod,
+                                     f_bogie)
+                elif VEHICLE:
                     _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive, plant.km,
                                  plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a, plant.res_b, plant.res_c,
                                  plant.v_min)
@@ -595,12 +498,14 @@ def kernel(combo: Combination):
     return made
 
 
-def vehicle_kernel():
+def vehicle_kernel(rods=False):
     """The RK4 kernel of several drives on one vehicle: :func:`kernel`'s signature with a :class:`VehiclePlant`
     and a :class:`VehicleControl`; its output rows are :func:`_vehicle_row`'s, its status 1 + the index of the
-    first state that is not finite."""
+    first state that is not finite. ``rods``: the bogie frames on traction rods (``models.kernels_rods``), a
+    kernel of its own; without, the rigid vehicle's code alone."""
     stamp = numba_cache.source_stamp()
-    made = _KERNELS.get(("vehicle", stamp))
+    key = ("vehicle", stamp) if not rods else ("vehicle-rods", stamp)
+    made = _KERNELS.get(key)
     if made is None:
-        made = _KERNELS["vehicle", stamp] = _make_kernel(-1, -1, True, 0, True, False, True, stamp)
+        made = _KERNELS[key] = _make_kernel(-1, -1, True, 0, True, False, True, stamp, RODS=bool(rods))
     return made

@@ -40,34 +40,55 @@ WHEEL_LOAD_UNIT = "N"
 def unit_of(column: str) -> str:
     """The SI unit of a column of one drive's series (:data:`UNITS`) or of a vehicle's (``axle1.twist``: the
     drive column's; ``axle1.N_l``: N)."""
-    name = column.partition(".")[2] if "." in column else column
+    prefix, _, name = column.partition(".") if "." in column else ("", "", column)
     if name in WHEEL_LOADS:
         return WHEEL_LOAD_UNIT
+    if _is_bogie(prefix) and name in BOGIE_UNITS:
+        return BOGIE_UNITS[name]
     return UNITS[name]
 #: A vehicle run's time series (``models.vehicle``, docs/vehicle.md): these columns first, then for each axle
 #: ``axleK.<c>`` for c in :data:`AXLE_COLUMNS` (the drive's columns but t, V, x_vehicle), then ``axleK.N_l``,
-#: ``axleK.N_r`` (the wheel loads [N]).
+#: ``axleK.N_r`` (the wheel loads [N]); with the bogies on traction rods (``locomotive.rod_stiffness``) then
+#: ``bogieJ.x``, ``bogieJ.V`` of each bogie, front first (:data:`BOGIE_COLUMNS`; V and x_vehicle are the car body's).
 VEHICLE_COLUMNS = ("t", "V", "x_vehicle")
 AXLE_COLUMNS = tuple(c for c in COLUMNS if c not in VEHICLE_COLUMNS)
 WHEEL_LOADS = ("N_l", "N_r")
+BOGIE_COLUMNS = ("x", "V")
+BOGIE_UNITS = {"x": "m", "V": "m/s"}
 
 
-def vehicle_columns(axle_names):
-    """The column names of a vehicle run with the axles ``axle_names`` (front first)."""
+def vehicle_columns(axle_names, n_bogies=0):
+    """The column names of a vehicle run with the axles ``axle_names`` (front first) and, with the bogies on
+    rods, ``n_bogies`` bogies' positions and speeds (``bogie1.x``, ``bogie1.V``, ...)."""
     cols = list(VEHICLE_COLUMNS)
     for a in axle_names:
         cols += [f"{a}.{c}" for c in AXLE_COLUMNS + WHEEL_LOADS]
+    for j in range(n_bogies):
+        cols += [f"bogie{j + 1}.{c}" for c in BOGIE_COLUMNS]
     return tuple(cols)
 
 
-def _drive_names(columns):
-    """The drives of a vehicle's ``columns`` (front first), or () for one drive's."""
+def _is_bogie(prefix):
+    return prefix.startswith("bogie") and prefix[5:].isdigit()
+
+
+def _prefixes(columns):
     names = []
     for c in columns:
         name = c.partition(".")[0] if "." in c else None
         if name and name not in names:
             names.append(name)
-    return tuple(names)
+    return names
+
+
+def _drive_names(columns):
+    """The drives of a vehicle's ``columns`` (front first), or () for one drive's."""
+    return tuple(n for n in _prefixes(columns) if not _is_bogie(n))
+
+
+def _bogie_count(columns):
+    """The number of bogies with their own columns (bogies on rods), 0 for a rigid vehicle."""
+    return sum(1 for n in _prefixes(columns) if _is_bogie(n))
 
 
 @dataclass
@@ -87,7 +108,8 @@ class TimeSeries:
         if self.data.ndim != 2 or self.data.shape[1] != len(self.columns):
             raise ValueError(f"time series needs shape (n, {len(self.columns)}), got {self.data.shape}")
         self.drive_names = () if self.columns == COLUMNS else _drive_names(self.columns)
-        if self.columns != COLUMNS and self.columns != vehicle_columns(self.drive_names):
+        self.n_bogies = 0 if self.columns == COLUMNS else _bogie_count(self.columns)
+        if self.columns != COLUMNS and self.columns != vehicle_columns(self.drive_names, self.n_bogies):
             raise ValueError(f"not a wheelset-drive time series (columns {list(self.columns[:4])}...): the columns "
                              f"are models.timeseries.COLUMNS or vehicle_columns(axle names)")
         self._index = INDEX if not self.drive_names else {c: j for j, c in enumerate(self.columns)}
@@ -107,7 +129,8 @@ class TimeSeries:
         return TimeSeries(self.data[:stop], self.columns)
 
     def drive(self, name):
-        """Drive ``name``'s series of a vehicle run, in :data:`COLUMNS` (t, V and x_vehicle the vehicle's)."""
+        """Drive ``name``'s series of a vehicle run, in :data:`COLUMNS` (t, V and x_vehicle the vehicle's: with the
+        bogies on rods the car body's; the drive's slip columns are from its bogie's speed, ``bogieJ.V``)."""
         if name not in self.drive_names:
             raise KeyError(f"drive {name!r}: not in this time series; its drives: {', '.join(self.drive_names)}")
         return TimeSeries(np.column_stack([self[c if c in VEHICLE_COLUMNS else f"{name}.{c}"] for c in COLUMNS]))
@@ -130,20 +153,27 @@ class TimeSeries:
     def read_csv(cls, path):
         with open(path, encoding="utf-8") as fh:
             header = tuple(fh.readline().strip().split(","))
-        if header != COLUMNS and header != vehicle_columns(_drive_names(header)):
+        if header != COLUMNS and header != vehicle_columns(_drive_names(header), _bogie_count(header)):
             raise ValueError(f"{path}: not a wheelset-drive time series (columns {list(header[:4])}...)")
         return cls(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2), header)
 
     @classmethod
-    def of_vehicle(cls, drives):
+    def of_vehicle(cls, drives, body=None, bogies=()):
         """A vehicle's series from its drives' ``drives`` = [(name, the drive's TimeSeries, wheel loads (n, 2))],
-        front first, all on the vehicle's time and speed (t, V and x_vehicle from the first)."""
-        n = min(len(ts) for _, ts, _ in drives)
+        front first, all on the vehicle's time and speed (t, V and x_vehicle from the first). With the bogies on
+        rods: ``body`` = (x, V) of the car body (the vehicle's x_vehicle and V), ``bogies`` = [(x, V)] of each
+        bogie, front first."""
+        n = min([len(ts) for _, ts, _ in drives] + [len(x) for x, _ in ([body] if body else []) + list(bogies)])
         first = drives[0][1]
-        blocks = [np.column_stack([first[c][:n] for c in VEHICLE_COLUMNS])]
+        head = [first[c][:n] for c in VEHICLE_COLUMNS]
+        if body is not None:
+            head[1], head[2] = np.asarray(body[1])[:n], np.asarray(body[0])[:n]
+        blocks = [np.column_stack(head)]
         for _, ts, N in drives:
             blocks.append(np.column_stack([ts[c][:n] for c in AXLE_COLUMNS] + [N[:n, 0], N[:n, 1]]))
-        return cls(np.hstack(blocks), vehicle_columns([name for name, _, _ in drives]))
+        for x, V in bogies:
+            blocks.append(np.column_stack([np.asarray(x)[:n], np.asarray(V)[:n]]))
+        return cls(np.hstack(blocks), vehicle_columns([name for name, _, _ in drives], len(bogies)))
 
 
 def derived_columns(params, t, states, creep_torques=None, voltages=None, T_ref=None, gear=None) -> TimeSeries:

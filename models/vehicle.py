@@ -27,12 +27,13 @@ from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DrivePa
                          layered, load_config, parse_override, read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
+from .vehicle_rods import add_bogies, add_motion_sensors, check_rods, has_rods, masses, motion_columns
 
 #: Named arrangements: axles per bogie.
 ARRANGEMENTS = {"Bo'Bo'": (2, 2), "Co'Co'": (3, 3), "Bo'Bo'Bo'": (2, 2, 2), "Bo'": (2,), "Co'": (3,)}
 LOCOMOTIVE_KEYS = ("arrangement", "car_body_mass", "bogie_mass", "resistance_a", "resistance_b", "resistance_c",
                    "load_transfer", "coupler_height", "cg_height", "pivot_height", "pivot_distance", "bogie_wheelbase",
-                   "wheel_loads")
+                   "wheel_loads", "rod_stiffness", "rod_damping")
 #: ``[trailing]``: the train behind the coupler (INTERFACES-20): its mass and Davis resistance.
 TRAILING_KEYS = ("mass", "resistance_a", "resistance_b", "resistance_c")
 #: ``locomotive.wheel_loads``: where the static wheel loads come from (docs/vehicle.md, "Wheel loads").
@@ -68,6 +69,10 @@ class VehicleParameters:
     trailing_resistance_b: float = 0.0  # N·s/m
     trailing_resistance_c: float = 0.0  # N·s²/m²
     arrangement: str = ""
+    # the traction rod between each bogie frame and the car body, longitudinal (models.vehicle_rods); assumed,
+    # typical values: runs/locomotive_bobo_rods.toml
+    rod_stiffness: float | str = "rigid"  # N/m, or "rigid": the bogies rigidly part of the body (one coordinate)
+    rod_damping: float = 0.0           # N·s/m (with a rod only)
 
     def __post_init__(self):
         if not self.bogies or any(int(n) < 1 for n in self.bogies):
@@ -89,6 +94,7 @@ class VehicleParameters:
             _check_number(f"locomotive.{key}", getattr(self, key), bound)
         for key in TRAILING_KEYS:
             _check_number(f"trailing.{key}", getattr(self, "trailing_" + key), ">= 0")
+        check_rods(self)
         trailing_res = (self.trailing_resistance_a, self.trailing_resistance_b, self.trailing_resistance_c)
         if self.trailing_mass > 0 and not any(trailing_res):
             raise ConfigError(f"trailing.mass = {self.trailing_mass:g} kg without resistance data: give trailing."
@@ -152,6 +158,11 @@ class VehicleParameters:
         return self.locomotive_mass + self.trailing_mass
 
     @property
+    def rods(self) -> bool:
+        """Whether the bogies ride on traction rods, each with its own coordinate (``models.vehicle_rods``)."""
+        return has_rods(self)
+
+    @property
     def resistance(self) -> tuple:
         """(a, b, c) of the whole train's Davis resistance: the locomotive's and the trailing load's."""
         return (self.resistance_a + self.trailing_resistance_a, self.resistance_b + self.trailing_resistance_b,
@@ -184,8 +195,9 @@ class VehicleParameters:
         ``[trailing]`` (with a trailing load), the front axle's drive sections as the base
         (``DriveParameters.to_toml``, without its ``[vehicle]`` share, which the loader derives, and without
         the wheel loads where they are derived) and an ``[[axle]]`` table of each other axle's differences."""
+        rigid = () if self.rods else ("rod_stiffness", "rod_damping")  # a rigid vehicle's text as before the rods
         loco = {"arrangement": self.arrangement or list(self.bogies),
-                **{k: getattr(self, k) for k in LOCOMOTIVE_KEYS if k != "arrangement"}}
+                **{k: getattr(self, k) for k in LOCOMOTIVE_KEYS if k != "arrangement" and k not in rigid}}
         lines = ["# wheelset-drive resolved vehicle; units and sources: docs/vehicle.md, docs/parameters.md", "",
                  "[locomotive]"] + [f"{k} = {json.dumps(v)}" for k, v in loco.items()] + [""]
         if self.trailing_mass > 0:
@@ -545,7 +557,8 @@ def load_drive_or_vehicle(path, overrides=()) -> DriveParameters | VehicleParame
 # ----------------------------------------------------------------------------------------------
 @dataclass
 class VehicleItems:
-    """What :func:`add_vehicle` added: the drives (front first), the vehicle node and resistance."""
+    """What :func:`add_vehicle` added: the drives (front first), the vehicle node (with rods: the car body's)
+    and resistance, and with rods each bogie's node and rod, front first."""
 
     vehicle: VehicleParameters
     drives: list = field(default_factory=list)
@@ -553,26 +566,42 @@ class VehicleItems:
     resistance: object = None
     symbolic: list = field(default_factory=list)
     sensors: dict = field(default_factory=dict)
+    bogies: list = field(default_factory=list)
+    rods: list = field(default_factory=list)
 
 
 def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, name="vehicle",
-                creep_function="symbolic") -> VehicleItems:
+                creep_function="symbolic", mounts=None) -> VehicleItems:
     """Add the whole vehicle to ``mbs``: one vehicle node of the translational mass with its running
     resistance, and a drive per axle (``axle1`` … from the front) pushing it (the node carries the trailing
     load too, and the resistance is the whole train's). With ``vehicle.load_transfer`` each wheel's load
     follows the quasi-static load transfer (:meth:`VehicleParameters.axle_load_changes`) of the tractive
-    forces and the resistances at the start of every step. No assembly, no solve."""
+    forces and the resistances at the start of every step. With ``vehicle.rods`` the node is the car body's (car
+    body and trailing load) and each bogie (frame and wheelsets) is a node of its own on a traction rod to it
+    (``models.vehicle_rods``); each drive's ``vehicle_node`` is its bogie. ``mounts``: None, or one
+    ``add_drive(mount=)`` per axle, front first (each the ``(node, coordinate)`` of the body its stator and
+    gearbox sit on, or None). No assembly, no solve."""
     from .exudyn_drive import add_drive, add_vehicle_mass, drive_tractive_force
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"add_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters (load_vehicle_config)")
     from .exudyn_drive.items import _drive_name
     for i in range(vehicle.n_axles):  # every name checked before anything is added
         _drive_name(mbs, f"axle{i + 1}")
+    if mounts is None:
+        mounts = [None] * vehicle.n_axles
+    elif not isinstance(mounts, (list, tuple)) or len(mounts) != vehicle.n_axles:
+        raise ValueError(f"add_vehicle(mounts={mounts!r:.80}): one mount per axle ({vehicle.n_axles}, front first; "
+                         f"each an add_drive(mount=) (node, coordinate) or None), or None for none")
     base = vehicle.axles[0]
     a, b, c = vehicle.resistance
-    vp = base.replace(vehicle={"mass": vehicle.mass, "resistance_a": a, "resistance_b": b, "resistance_c": c})
+    m_node = masses(vehicle)[0] if vehicle.rods else vehicle.mass
+    vp = base.replace(vehicle={"mass": m_node, "resistance_a": a, "resistance_b": b, "resistance_c": c})
     node, res, uf = add_vehicle_mass(mbs, vp, name=name)
     items = VehicleItems(vehicle=vehicle, node=node, resistance=res, symbolic=[uf])
+    pushed = [node] * vehicle.n_axles  # the node each axle pushes
+    if vehicle.rods:
+        items.bogies, items.rods = add_bogies(mbs, vehicle, node, name)
+        pushed = [items.bogies[b] for b in vehicle._geometry()[2]]
     loads = [None] * vehicle.n_axles
     if vehicle.load_transfer:
         import exudyn as exu
@@ -590,9 +619,11 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
             N0 = (p.wheel_normal_force("l"), p.wheel_normal_force("r"))
             loads[i] = (lambda mbs, t, i=i, N0=N0: (N0[0] + 0.5 * transfer(mbs, t)[i],
                                                     N0[1] + 0.5 * transfer(mbs, t)[i]))
-    for p, axle, load in zip(vehicle.axles, vehicle.axle_names, loads):
-        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=node, sensors=sensors, name=axle,
-                                      normal_force=load, creep_function=creep_function))
+    for p, axle, load, on, mount in zip(vehicle.axles, vehicle.axle_names, loads, pushed, mounts):
+        items.drives.append(add_drive(mbs, p, gear=gear, vehicle_node=on, sensors=sensors, name=axle,
+                                      normal_force=load, creep_function=creep_function, mount=mount))
+    if vehicle.rods and sensors:
+        add_motion_sensors(mbs, items.drives[0], node, items.bogies, name)
     return items
 
 
@@ -639,10 +670,11 @@ def _refuse_clamped(mbs, items, T, M):
 
 def vehicle_timeseries(mbs, items: VehicleItems, data=None):
     """The vehicle's time series (``models.timeseries.vehicle_columns``: ``t``, ``V``, ``x_vehicle``, then
-    ``axleK.<column>`` for each drive column but those three, and each drive's wheel loads) from the drives'
-    sensors, and each drive's electric energy ∫p_el dt [J], front first. ``data``: the drives' sensor data
-    (``sensor_data``), by default what the sensors hold."""
-    from .exudyn_drive import timeseries_from_sensors
+    ``axleK.<column>`` for each drive column but those three, and each drive's wheel loads; with rods the car
+    body's V, x_vehicle and each bogie's ``bogieJ.x``, ``bogieJ.V``) from the drives' sensors, and each drive's
+    electric energy ∫p_el dt [J], front first. ``data``: the drives' sensor data (``sensor_data``), by default
+    what the sensors hold."""
+    from .exudyn_drive import sensor_data, timeseries_from_sensors
     drives, energies = [], []
     for k, d in enumerate(items.drives):
         ts, E = timeseries_from_sensors(mbs, d, data=None if data is None else data[k])
@@ -653,7 +685,11 @@ def vehicle_timeseries(mbs, items: VehicleItems, data=None):
             ts.data[:, INDEX["T_creep_r"]] *= N[:, 1] / N0[1]
         drives.append((d.name, ts, N))
         energies.append(E)
-    return TimeSeries.of_vehicle(drives), energies
+    if not items.vehicle.rods:
+        return TimeSeries.of_vehicle(drives), energies
+    first = sensor_data(mbs, items.drives[0]) if data is None else data[0]
+    body, bogies = motion_columns(first, len(items.bogies))
+    return TimeSeries.of_vehicle(drives, body, bogies), energies
 
 
 def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=False) -> SimulationResult:

@@ -16,6 +16,11 @@ force of the axle's bogie, per unit resistance of the locomotive and of the trai
 Linearized about a state of rolling, each wheel's creep torque T = r·μ(s)·N with s = (r·φ̇ − V)/V gives
 damping terms ∂T/∂φ̇ = r²·N·μ'/V on the wheel, −r·N·μ'/V coupling to ẋ, and on the vehicle row their
 transposes divided by r: :func:`block_matrices` writes them out.
+
+With the bogies on traction rods (``locomotive.rod_stiffness``, ``models.vehicle_rods``) the state has each
+bogie's x_j, V_j after the car body's x, V, each drive reads and pushes its bogie, and the kernel is
+``vehicle_kernel(rods=True)`` (``models.kernels_rods``); :func:`block_matrices` is then the rod vehicle's
+(``models.bogie_reference``).
 """
 from __future__ import annotations
 
@@ -30,6 +35,7 @@ from .initial import initial_state
 from .kernels import DRIVE_BLOCK, VehicleControl, VehiclePlant, drive_plant, vehicle_kernel
 from .results import SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries, derived_columns
+from .vehicle_rods import masses
 
 
 def block_matrices(vehicle, include_creep=False, state=None):
@@ -38,7 +44,12 @@ def block_matrices(vehicle, include_creep=False, state=None):
     ``state`` = (wheel speeds (n, 2), V): for each wheel with T(φ̇, V) its creep torque, D[φ, φ] += ∂T/∂φ̇,
     D[φ, x] += ∂T/∂V, D[x, φ] −= (∂T/∂φ̇)/r, D[x, x] −= (∂T/∂V)/r, and the running
     resistance's slope F_res'(V) at D[x, x] (always, at ``state``'s V or the initial speed). (The exact slopes ∂T/∂φ̇ and ∂T/∂V of T(φ̇, V) = r·N·μ(s, w)
-    are taken by central differences of the law, ``models.contact.regularized_mu``.)"""
+    are taken by central differences of the law, ``models.contact.regularized_mu``.) With rods: the matrices on
+    (φ…, x of each bogie, x_c) of ``models.vehicle_rods.block_matrices``, ``state`` = (wheel speeds, bogie
+    speeds[, body speed])."""
+    if vehicle.rods:
+        from .vehicle_rods import block_matrices as rod_matrices
+        return rod_matrices(vehicle, include_creep, state)
     n = vehicle.n_axles
     size = 4 * n + 1
     M = np.zeros((size, size))
@@ -92,14 +103,25 @@ def _plant_and_control(vehicle):
     else:
         transfer, which = np.zeros((0, 4)), np.zeros(n, dtype=np.int64)
     res_a, res_b, res_c = vehicle.resistance
+    c = DRIVE_BLOCK * n
+    if vehicle.rods:  # each drive on its bogie's x, V after the body's
+        m_v, m_bogie = masses(vehicle)
+        bogie_of = vehicle._geometry()[2]
+        v_index = np.array([c + 3 + 2 * int(b) for b in bogie_of], dtype=np.int64)
+        k_rod, c_rod = float(vehicle.rod_stiffness), float(vehicle.rod_damping)
+    else:
+        m_v, m_bogie, v_index = float(vehicle.mass), np.zeros(0), np.full(n, c + 1, dtype=np.int64)
+        k_rod = c_rod = 0.0
     plant = VehiclePlant(drive=tuple(d.drive for d in drives), km=tuple(d.km for d in drives),
-                         ct=tuple(d.ct for d in drives), cs=tuple(d.cs for d in drives), m_v=float(vehicle.mass),
+                         ct=tuple(d.ct for d in drives), cs=tuple(d.cs for d in drives), m_v=float(m_v),
                          res_a=float(res_a), res_b=float(res_b), res_c=float(res_c),
                          res_trailing=np.array([vehicle.trailing_resistance_a, vehicle.trailing_resistance_b,
                                                 vehicle.trailing_resistance_c], dtype=float),
                          v_min=float(axles[0].track.creep_speed_min),
                          N0=np.array([[d.cs.N_l, d.cs.N_r] for d in drives]), transfer=transfer,
-                         which=np.asarray(which, dtype=np.int64), n_bogie=len(vehicle.bogies), N_scale=np.ones((n, 2)))
+                         which=np.asarray(vehicle._geometry()[2] if vehicle.rods else which, dtype=np.int64),
+                         n_bogie=len(vehicle.bogies), N_scale=np.ones((n, 2)), v_index=v_index,
+                         m_bogie=np.asarray(m_bogie, dtype=float), k_rod=k_rod, c_rod=c_rod)
     states = [controller_initial_state(p, initial_state(p)) if p.foc else
               (np.zeros(N_FOC_STATE), np.zeros(N_TRACTION_STATE), np.zeros(3)) for p in axles]
     ctl = VehicleControl(
@@ -120,13 +142,16 @@ def _copy(nt):
 
 
 def initial(vehicle):
+    """The kernel's initial state: each drive's block, the vehicle's x, V (with rods then each bogie's, the same)."""
     n = vehicle.n_axles
-    y = np.zeros(DRIVE_BLOCK * n + 2)
+    nb = len(vehicle.bogies) if vehicle.rods else 0
+    y = np.zeros(DRIVE_BLOCK * n + 2 + 2 * nb)
     for k, p in enumerate(vehicle.axles):
         y0 = np.asarray(initial_state(p), dtype=float)
         y[DRIVE_BLOCK * k:DRIVE_BLOCK * k + 14] = y0[:14]
     y0 = np.asarray(initial_state(vehicle.axles[0]), dtype=float)
-    y[-2], y[-1] = y0[14], y0[15]
+    for j in range(1 + nb):
+        y[DRIVE_BLOCK * n + 2 * j], y[DRIVE_BLOCK * n + 2 * j + 1] = y0[14], y0[15]
     return y
 
 
@@ -145,7 +170,7 @@ def simulate(vehicle, progress=False):
     out[0, :m] = y
     out[0, m:m + 2 * n] = 1.0
     out[0, m + 2 * n:] = ctl.hold.ravel()  # the commands held before the first sample
-    run = vehicle_kernel()
+    run = vehicle_kernel(rods=vehicle.rods)
     with compile_notice(run, lambda: "vehicle", "reference vehicle", enabled=progress):
         run(y.copy(), 0.0, sim.h, 0, 0, stride, out, 1, _copy(plant), _copy(ctl))  # compile or load first
     t0 = time.perf_counter()
@@ -182,13 +207,17 @@ def _series(vehicle, out):
     """The vehicle's time series from the kernel's rows ``out``: each drive's states (with the held wheel-load
     scales and, under FOC, the held commands) through ``derived_columns``."""
     n = vehicle.n_axles
-    m = DRIVE_BLOCK * n + 2
+    c = DRIVE_BLOCK * n  # the vehicle's (with rods the car body's) x; with rods each bogie's x, V after its V
+    nb = len(vehicle.bogies) if vehicle.rods else 0
+    m = c + 2 + 2 * nb
+    bogie_of = vehicle._geometry()[2]
     stride = run_steps(vehicle)[1]
     t = np.arange(len(out)) * stride * vehicle.simulation.h
     drives = []
     for k, p in enumerate(vehicle.axles):
         o = DRIVE_BLOCK * k
-        states = np.column_stack([out[:, o:o + 14], out[:, m - 2], out[:, m - 1]])
+        b = c + 2 + 2 * int(bogie_of[k]) if nb else c  # the body this drive pushes
+        states = np.column_stack([out[:, o:o + 14], out[:, b], out[:, b + 1]])
         if p.foc:
             held = out[:, m + 2 * n + 3 * k:m + 2 * n + 3 * k + 3]
             ts = derived_columns(p, t, states, voltages=(held[:, 0], held[:, 1]), T_ref=held[:, 2])
@@ -200,4 +229,7 @@ def _series(vehicle, out):
             ts.data[:, INDEX["T_creep_r"]] *= scale[:, 1]
         ct = contact_tables(p)
         drives.append((vehicle.axle_names[k], ts, np.column_stack([ct.N_l * scale[:, 0], ct.N_r * scale[:, 1]])))
-    return TimeSeries.of_vehicle(drives)
+    if not nb:
+        return TimeSeries.of_vehicle(drives)
+    return TimeSeries.of_vehicle(drives, (out[:, c], out[:, c + 1]),
+                                 [(out[:, c + 2 + 2 * j], out[:, c + 3 + 2 * j]) for j in range(nb)])
