@@ -27,7 +27,7 @@ from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DrivePa
                          layered, load_config, parse_override, read_input_file)
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
-from .vehicle_rods import add_bogies, add_motion_sensors, check_rods, has_rods, masses, motion_columns
+from .vehicle_rods import add_bogies, add_motion_sensors, check_names, check_rods, has_rods, masses, motion_columns
 
 #: Named arrangements: axles per bogie.
 ARRANGEMENTS = {"Bo'Bo'": (2, 2), "Co'Co'": (3, 3), "Bo'Bo'Bo'": (2, 2, 2), "Bo'": (2,), "Co'": (3,)}
@@ -592,6 +592,8 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
     elif not isinstance(mounts, (list, tuple)) or len(mounts) != vehicle.n_axles:
         raise ValueError(f"add_vehicle(mounts={mounts!r:.80}): one mount per axle ({vehicle.n_axles}, front first; "
                          f"each an add_drive(mount=) (node, coordinate) or None), or None for none")
+    if vehicle.rods:
+        check_names(mbs, vehicle, name)
     base = vehicle.axles[0]
     a, b, c = vehicle.resistance
     m_node = masses(vehicle)[0] if vehicle.rods else vehicle.mass

@@ -56,18 +56,22 @@ def masses(v):
     return float(v.car_body_mass + v.trailing_mass), m_b
 
 
+def check_names(mbs, v, name):
+    """Refuse a vehicle ``name`` whose bogie or rod names (``<name>_bogie1``, ``<name>_rod1``, …) ``mbs`` holds."""
+    from .exudyn_drive.items import _item_names
+    names = [f"{name}_{part}{j + 1}" for j in range(len(v.bogies)) for part in ("bogie", "rod")]
+    clash = sorted(set(names) & _item_names(mbs))
+    if clash:
+        raise ValueError(f"add_vehicle(name={name!r}): the system already has items named {', '.join(clash)}; give "
+                         f"the vehicle another name")
+
+
 def add_bogies(mbs, v, body, name):
     """Each bogie of ``v`` as a ``Node1D`` + ``ObjectMass1D`` (``<name>_bogie1`` …, at x = 0 with the speed
     ``v.V0``) on a rod to the car body's node ``body`` (``<name>_rod1`` …: ``ObjectConnectorCoordinateSpringDamper``,
     force k·(x_j − x_c) + c·(ẋ_j − ẋ_c)). Returns (bogie nodes, rod objects)."""
     from exudyn.itemInterface import MarkerNodeCoordinate, Node1D, ObjectConnectorCoordinateSpringDamper, ObjectMass1D
-    from .exudyn_drive.items import _item_names
-    nb = len(v.bogies)
-    names = [f"{name}_{part}{j + 1}" for j in range(nb) for part in ("bogie", "rod")]
-    clash = sorted(set(names) & _item_names(mbs))
-    if clash:
-        raise ValueError(f"add_vehicle(name={name!r}): the system already has items named {', '.join(clash)}; give "
-                         f"the vehicle another name")
+    check_names(mbs, v, name)
     m_body = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=body, coordinate=0))
     nodes, rods = [], []
     for j, m in enumerate(masses(v)[1]):
