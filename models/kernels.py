@@ -418,15 +418,16 @@ def _make_kernel(KL, KR, PATCH, RELAX, VEH, FOC, VEHICLE, stamp, MESH=False, ROD
             for i in range(n):
                 tmp[i] = y[i]
             for stage in range(4):
-                if VEHICLE and RODS:
-                    rhs_vehicle_rods(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive,
+                if VEHICLE:
+                    if RODS:
+                        rhs_vehicle_rods(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive,
+                                         plant.km, plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a,
+                                         plant.res_b, plant.res_c, plant.v_min, plant.which, plant.m_bogie,
+                                         plant.k_rod, plant.c_rod, f_bogie)
+                    else:
+                        _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive,
                                      plant.km, plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a, plant.res_b,
-                                     plant.res_c, plant.v_min, plant.which, plant.m_bogie, plant.k_rod, plant.c_rod,
-                                     f_bogie)
-                elif VEHICLE:
-                    _rhs_vehicle(volt, 0 if stage == 0 else (2 if stage == 3 else 1), tmp, dk, plant.drive, plant.km,
-                                 plant.ct, plant.cs, plant.N_scale, plant.m_v, plant.res_a, plant.res_b, plant.res_c,
-                                 plant.v_min)
+                                     plant.res_c, plant.v_min)
                 else:
                     if stage == 0:
                         ua, ub = ua0, ub0
