@@ -8,10 +8,11 @@ array. :func:`kernel` makes one for a :class:`Combination`, the run's compile-ti
 - creep-force relaxation and the vehicle mass (the features' code is left out when off);
 - the supply: the line (Eq. 5) or the inverter under field-oriented control (``electric.foc``);
 - one drive (the 16 ``models.timeseries.STATES`` + ∫p_el dt) or several on one vehicle
-  (:func:`vehicle_kernel`, ``models.vehicle_reference``: each drive's block of :data:`DRIVE_BLOCK`, then x, V).
+  (:func:`vehicle_kernel`, ``models.vehicle_reference``: each drive's block of :data:`DRIVE_BLOCK`, then x, V;
+  with the bogies on traction rods, ``vehicle_kernel(rods=True)``, then each bogie's x, V: ``models.kernels_rods``).
 
 The stage loop and the step are written once, in :func:`_make_kernel`; the right-hand side of one drive
-once, in :func:`_drive_rhs`, Eq. (1) in the named constants of ``models.drivetrain.DrivetrainConstants``
+once, in ``models.drive_rhs._drive_rhs``, Eq. (1) in the named constants of ``models.drivetrain.DrivetrainConstants``
 (the structural zeros of K and C never appear). A batch of variants is this kernel called once per variant
 (``models.reference.simulate_batch``). Every kernel is cached on disk under the package's source stamp
 (``models.numba_cache``); the functions it calls are compiled into it.
