@@ -98,6 +98,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .bisection import bisection
 from .inverter import limit_voltage, limit_voltage_flagged
 from .machine import machine_constants
 from .sampled import SampledController, check_layout
@@ -204,13 +205,8 @@ def _region_edge(point, lo, hi, inside):
     to 1e-10 relative); ``hi`` if it holds there."""
     if inside(point(hi).region):
         return hi
-    while hi - lo > 1e-10 * hi:
-        mid = 0.5 * (lo + hi)
-        if inside(point(mid).region):
-            lo = mid
-        else:
-            hi = mid
-    return lo
+    return bisection(lambda w: -1.0 if inside(point(w).region) else 1.0, lo, hi, "the envelope's region edge",
+                     f_lo=-1.0, f_hi=1.0, rel_tol=1e-10, max_halvings=None, keep_lo=True)
 
 
 @lru_cache(maxsize=64)

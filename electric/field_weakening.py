@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from .bisection import bisection
 from .machine import machine_constants
 
 #: relative margin within which a limit counts as active at the optimum (region naming)
@@ -99,22 +100,6 @@ def _poly_trim(c):
     return c
 
 
-def _bisect_root(f, lo, hi, f_lo):
-    """The root of f in [lo, hi] (f(lo) = f_lo and f(hi) of opposite signs), to machine precision."""
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
-            break
-        f_mid = f(mid)
-        if f_mid == 0.0:
-            return mid
-        if (f_mid < 0.0) == (f_lo < 0.0):
-            lo, f_lo = mid, f_mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
 def poly_real_roots(c, lo, hi):
     """The real roots of the polynomial ``c`` (lowest power first) in [lo, hi], sorted, and the roots of
     its derivative there (``(roots, critical_points)``). Between consecutive critical points the polynomial
@@ -136,7 +121,7 @@ def poly_real_roots(c, lo, hi):
         if f0 == 0.0:
             roots.append(x0)
         elif f0 * f1 < 0.0:
-            roots.append(_bisect_root(f, x0, x1, f0))
+            roots.append(bisection(f, x0, x1, "a root of the polynomial", f_lo=f0, f_hi=f1))  # to rounding
     if f(hi) == 0.0:
         roots.append(hi)
     return sorted(set(roots)), crit
@@ -279,14 +264,9 @@ def max_speed_for_torque(motor, supply, T) -> float:
         raise ValueError(f"max_speed_for_torque: T = {T!r} Nm: the machine gives at most "
                          f"{reach(0.0):.6g} Nm at standstill (supply.i_max = {supply.i_max!r} A, "
                          f"psi_r_ref = {supply.psi_r_ref!r} Vs, u_max = {supply.u_max:.6g} V)")
-    lo = last_ok
-    while hi - lo > 1e-12 * hi:
-        mid = 0.5 * (lo + hi)
-        if reach(mid) >= need:
-            lo = mid
-        else:
-            hi = mid
-    return lo
+    return bisection(lambda w: -1.0 if reach(w) >= need else 1.0, last_ok, hi,
+                     f"max_speed_for_torque: the highest speed for T = {T!r} Nm", f_lo=-1.0, f_hi=1.0,
+                     rel_tol=1e-12, max_halvings=None, keep_lo=True)
 
 
 def fixed_flux_torque(motor, u_lim, i_max, psi, omega_motor, sign=1.0) -> float:

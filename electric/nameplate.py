@@ -56,6 +56,7 @@ import cmath
 import math
 from dataclasses import dataclass
 
+from .bisection import bisection
 from .fieldspec import PLAIN_TYPES, check_fields, documented, param
 from .motor import InductionMotor
 
@@ -244,14 +245,9 @@ def breakdown_torque(c: EquivalentCircuit, plate: Nameplate) -> float:
     return 3.0 * U_th ** 2 / (2.0 * omega_sync * (Z_th.real + abs(Z_th + 1j * c.X_sigma_r)))
 
 
-def _bisect(f, lo, hi):
-    """The x in [lo, hi] where ``f`` (True at lo, False at hi) changes, to rounding."""
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid in (lo, hi):
-            break
-        lo, hi = (mid, hi) if f(mid) else (lo, mid)
-    return 0.5 * (lo + hi)
+def _edge(holds, lo, hi, quantity):
+    """The x in [lo, hi] where ``holds`` (True at lo, False at hi) stops holding, to rounding."""
+    return bisection(lambda x: -1.0 if holds(x) else 1.0, lo, hi, quantity, f_lo=-1.0, f_hi=1.0)
 
 
 def _leakage_from_no_load(plate: Nameplate, Z_in: complex, Rs: float, U_ph: float) -> float:
@@ -280,7 +276,7 @@ def _leakage_from_no_load(plate: Nameplate, Z_in: complex, Rs: float, U_ph: floa
                 def on_x0_side(x):
                     v = X_no_load(x)
                     return v is not None and (v <= target) == below
-                return _bisect(on_x0_side, x0, x1)
+                return _edge(on_x0_side, x0, x1, "nameplate: the leakage Xσ that draws I_0")
     raise _no_load_refusal(plate, I_0_min, I_0_max)
 
 
@@ -317,7 +313,8 @@ def equivalent_circuit(plate: Nameplate) -> EquivalentCircuit:
         X_sigma = (X_LEAKAGE_DEFAULT if plate.x_leakage is None else plate.x_leakage) * abs(Z_in)
     c = _circuit(plate, Z_in, Rs, X_sigma)
     if c is None:
-        x_max = _bisect(lambda x: _circuit(plate, Z_in, Rs, x) is not None, 1e-9 * abs(Z_in), Z_in.imag / k)
+        x_max = _edge(lambda x: _circuit(plate, Z_in, Rs, x) is not None, 1e-9 * abs(Z_in), Z_in.imag / k,
+                      "nameplate: the largest feasible leakage Xσ")
         raise NameplateError(
             f"nameplate.x_leakage = {X_sigma / abs(Z_in):.4g} pu"
             + (" (the default, I_0 not given)" if plate.x_leakage is None else "")

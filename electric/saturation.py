@@ -37,6 +37,8 @@ from __future__ import annotations
 
 import math
 
+from .bisection import bisection
+
 #: the most points a magnetising curve may have (beside the origin); the tables are padded to N_CURVE + 1
 N_CURVE = 11
 #: the first point's secant inductance may differ from the linear one by this fraction
@@ -195,15 +197,8 @@ def saturated_phasors(k, omega_e, slip_w):
     lo, hi = 0.0, max(1.0, abs(k.u_amp / k.Rs))
     while residual(hi) > 0.0:
         hi *= 2.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if residual(mid) > 0.0:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= 1e-15 * hi:
-            break
-    i_m = 0.5 * (lo + hi)
+    i_m = bisection(lambda i: -1.0 if residual(i) > 0.0 else 1.0, lo, hi,
+                    "saturated_phasors: the magnetising current |I_m|", f_lo=-1.0, f_hi=1.0, rel_tol=1e-15)
     return _phasors_at(k, omega_e, slip_w, main_flux(i_m, k.sat_n, k.sat_i, k.sat_psi, k.sat_d)[1])
 
 

@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from electric.bisection import bisection
+
 from .parameters import ConfigError, DriveParameters
 from .parameters.errors import check_flag
 from .results import DriveWarning, run_steps  # DriveWarning is declared with the results, imported from here too
@@ -194,14 +196,8 @@ def _rk4_h_max(lams):
     if lams.size == 0:
         return math.inf
     hi = 4.0 / float(np.max(np.abs(lams)))   # |z| = 4 lies outside the region in every direction
-    lo = 0.0
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if np.all(rk4_amplification(lams * mid) <= 1.0 + 1e-12):
-            lo = mid
-        else:
-            hi = mid
-    return lo
+    return bisection(lambda h: -1.0 if np.all(rk4_amplification(lams * h) <= 1.0 + 1e-12) else 1.0, 0.0, hi,
+                     "RK4's step limit", f_lo=-1.0, f_hi=1.0, max_halvings=60, keep_lo=True)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -31,6 +31,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from electric.bisection import NoSignChange, bisection
 from electric.motor import park_torque
 from electric.saturation import sync_frame_didt
 
@@ -372,22 +373,18 @@ def _breakdown(motor):
     return s, motor.steady_state_torque(motor.omega_sync * (1 - s))
 
 
-def bisect(f, a, b, tol, fa=None):
-    """A root of ``f`` between ``a`` and ``b`` by bisection; NaN if ``f`` has no sign change there."""
+def bisect(f, a, b, tol, fa=None, quantity="the root"):
+    """A root of ``f`` between ``a`` and ``b`` by :func:`electric.bisection.bisection` (stopping where the
+    bracket is narrower than ``tol``, at most 200 halvings); NaN if ``f`` has no sign change there or is not
+    finite at an end."""
     fa = f(a) if fa is None else fa
     fb = f(b)
-    if not (np.isfinite(fa) and np.isfinite(fb)) or (fa < 0) == (fb < 0) and fa != 0 and fb != 0:
+    if not (np.isfinite(fa) and np.isfinite(fb)):
         return math.nan
-    for _ in range(200):
-        m = 0.5 * (a + b)
-        fm = f(m)
-        if fm == 0.0 or abs(b - a) < tol:
-            return m
-        if (fa < 0) == (fm < 0):
-            a, fa = m, fm
-        else:
-            b = m
-    return 0.5 * (a + b)
+    try:  # width < tol is width <= the float below tol
+        return bisection(f, a, b, quantity, f_lo=fa, f_hi=fb, abs_tol=math.nextafter(tol, -math.inf))
+    except NoSignChange:
+        return math.nan
 
 
 def operating_point(params, scan=True) -> OperatingPoint:
