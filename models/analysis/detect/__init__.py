@@ -12,14 +12,16 @@ room           what it holds
                the dimensionless demodulated channels (:func:`demodulate`)
 ``spectral``   the STFT and its noise floor, the supply frequency, the supply lines at k·f_e (tested,
                subtracted, excluded), the candidate line's track and its edge test
-``detection``  :func:`detect`: the settings (:class:`Settings`), each channel's onset, growth fit and
-               confidence, the edge candidates, the verdict; the band from a config
+``settings``   the settings (:class:`Settings`) resolved on a record, the band as a pair or ``"LO:HI"``,
+               the band from a config
+``growth``     a line's onset frame, its growth fit with the interval, its onset time
+``detection``  :func:`detect`: each channel's line, confidence, the edge candidates, the verdict
 ``report``     the result records (:class:`Detection`, :class:`ChannelResult`, :class:`Confidence`,
                :class:`Spectrogram`), their JSON form and :func:`write_detection` (the JSONs, the plot)
 =============  =====================================================================================
 
-Imports run one way: ``signals`` and ``spectral`` stand alone, ``report`` needs only numpy, ``detection`` uses
-all three. Use: ``det = detect(*read_signals(path)); write_detection(out_dir, det)``.
+Imports run one way: ``signals``, ``spectral``, ``settings`` and ``growth`` stand alone, ``report`` needs only
+numpy, ``detection`` uses them all. Use: ``det = detect(*read_signals(path)); write_detection(out_dir, det)``.
 """
 from .detection import UNRESOLVED_FACTOR, Settings, band_from_config, detect, parse_band
 from .report import REQUIRED_KEYS, ChannelResult, Confidence, Detection, Spectrogram, json_clean, write_detection

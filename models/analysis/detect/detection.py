@@ -23,24 +23,9 @@ Supply tracking (issue 22)
     growing finding is masked and the search repeated, up to :data:`MAX_CANDIDATES` lines per channel
     (:func:`_analyse_channel`); a line sitting on k·f_e(frame) is a supply harmonic (:func:`_follows_supply`).
 
-Onset, growth rate, frequency (:func:`_onset_frame`, :func:`_growth_fit`, :func:`_onset_time`)
-    Onset frame: the first frame of the first run of ``2·window_s`` worth of consecutive above-threshold frames
-    (or of a run reaching the end of the record). Growth segment: from where the line first rises
-    ``fit_threshold_dB`` (6 dB) above the floor (going back from the onset frame) to the first frame whose A
-    reaches half the maximum, shortened from its top while ln A bends down significantly
-    (:func:`_straight_part`). First pass: ln A against the frame-centre time, generalized least squares with
-    var ln A = floor²/(2A²) and the frames' noise correlation r(k) (:func:`_gls`). Second pass
-    (:func:`_envelope_fit`): the power a² read at the line's smoothed frequency (:func:`_read_at_track`) fitted
-    by e^{2(b+σt)} + F², one floor F, by Gauss-Newton GLS from where the fitted envelope reaches the floor;
-    free of the first pass's selection bias. ``growth_rate_1_per_s`` is σ with its standard error (scaled by
-    max(1, χ²/ν)) and the :data:`CONFIDENCE_LEVEL` interval σ ± t·SE. If the segment holds fewer than one
-    window's worth of frames (a line already saturated, or decaying), the first pass over all above-threshold
-    frames from the onset. ``onset_s``: the time at which the fitted envelope e^(b + σt)/G(σ) equals the
-    threshold amplitude A_thr = 10^(threshold_dB/20)·floor (floor: median over frames); G(σ) = Σw e^(στ)/Σw
-    is the window's weighting of an exponential (1.016 for σ = 4 1/s). Without a growth fit (σ ≤ 0, or a
-    crossing more than one window away from the onset frame) the onset is the onset frame's centre, or the
-    record's start when the line is there from the first frame. ``frequency_Hz``: the mean of the tracked
-    frequencies over above-threshold frames, weighted by A².
+Onset, growth rate, frequency (``growth``: :func:`_onset_frame`, :func:`_growth_fit`, :func:`_onset_time`)
+    The onset frame, the growth segment and its two-pass fit, the interval and the onset time: ``growth``'s
+    docstring. ``frequency_Hz``: the mean of the tracked frequencies over above-threshold frames, weighted by A².
 
 Confidence and verdict (:func:`_confidence`, :func:`_verdict`, :func:`_label`)
     confidence = C_snr · C_persist · C_sustain · C_growth, each in [0, 1]:
@@ -59,98 +44,26 @@ Confidence and verdict (:func:`_confidence`, :func:`_verdict`, :func:`_label`)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from ...parameters import ConfigError, ConfigTypeError
+from .growth import (CONFIDENCE_LEVEL, CURVATURE_Z, GrowthFit, _correlation, _envelope_fit, _gls, _growth_fit,
+                     _onset_frame, _onset_time, _straight_part, _t_quantile)
 from .report import ChannelResult, Confidence, Detection, Spectrogram, json_clean
+from .settings import MIN_PERIODS_PER_WINDOW, Settings, _band_pair, band_from_config, parse_band
 from .signals import CHANNELS, as_signals, check_time, demodulate, supply_phase
 from .spectral import allowed_cells, detrended_frames, edge, noise_floor, stft, subtract_lines, supply_frequency, supply_lines, \
     track_line
 
+# Its parts: the settings and the band (``settings``), a line's growth (``growth``); every name this module
+# defined stays importable from here.
+
 #: confidence factor of a line whose frequency is unresolved (pinned at an exclusion or band edge)
 UNRESOLVED_FACTOR = 0.5
-#: the two-sided level of the growth rate's interval
-CONFIDENCE_LEVEL = 0.95
-#: the standard normal quantile of a one-sided 2.3 % test: the saturation's bend of the log-envelope is
-#: significant when its curvature is below −2 standard errors
-CURVATURE_Z = 2.0
-#: periods of the band's lowest frequency one analysis window must hold (the Hann main lobe is 2/window wide;
-#: the frames' mean and linear trend are removed, so a slower line cannot be told from them)
-MIN_PERIODS_PER_WINDOW = 2.0
 #: lines searched per channel: a steady line that wins the frame vote is masked and the search repeated, so a
 #: later, growing line is not hidden behind it
 MAX_CANDIDATES = 3
-
-
-@dataclass(frozen=True)
-class Settings:
-    """The detector's settings (:func:`detect`'s table) resolved on one record's sample rate."""
-
-    fs: float                 # sample rate [Hz]
-    t0: float                 # the record's start [s]
-    band: tuple               # (lo, hi) [Hz]
-    window_s: float           # STFT window [s]
-    zero_pad: int             # FFT length / window length
-    n_win: int                # STFT window [samples]
-    hop: int                  # STFT hop [samples]
-    nfft: int                 # FFT length [samples]
-    resolution_Hz: float      # fs/n_win, the window's resolution width
-    df: float                 # the zero-padded bin [Hz]
-    guard_Hz: float           # half-width of an exclusion around a stationary supply line
-    record_lobe_Hz: float     # 2/T_rec, the whole record's Hann main lobe half-width
-    frames_per_window: int    # frames in one window's time
-    onset_frames: int         # frames in 2·window_s: the above-threshold run that marks the onset
-    threshold_dB: float
-    fit_threshold_dB: float
-    present_threshold: float
-    min_floor: float
-    exclude_supply_harmonics: bool
-    frame_correlation: tuple = ()  # r(k): the correlation of a frame's noise with the frame k hops later
-
-    @classmethod
-    def for_record(cls, t, fs, band, *, window_s, hop_fraction, zero_pad, threshold_dB, fit_threshold_dB,
-                   present_threshold, exclude_supply_harmonics, guard_Hz, min_floor, source):
-        """The settings on the record ``t`` [s] of sample rate ``fs`` [Hz]; refuses a band the record cannot
-        resolve and a record shorter than 4 windows (:class:`models.ConfigError`)."""
-        duration = t[-1] - t[0]
-        lo, hi = _band_pair(band)
-        if not (math.isfinite(window_s) and window_s > 0):
-            raise ConfigError(f"window {window_s!r} s: the analysis window must be a positive number of seconds")
-        if not (0.0 <= lo < hi):
-            raise ConfigError(f"band {lo:g}:{hi:g} Hz: needs 0 <= LO < HI")
-        if hi > 0.5 * fs:
-            raise ConfigError(f"band {lo:g}:{hi:g} Hz: HI above the Nyquist frequency {0.5 * fs:g} Hz of {source} "
-                              f"(sample rate {fs:g} Hz from its time column)")
-        if hi - lo < 4.0 / window_s:
-            raise ConfigError(f"band {lo:g}:{hi:g} Hz: narrower than 4 resolution widths ({4.0 / window_s:g} Hz) "
-                              f"of the {window_s:g} s window; the noise floor needs bins around the line")
-        if lo * window_s < MIN_PERIODS_PER_WINDOW:
-            raise ConfigError(f"band {lo:g}:{hi:g} Hz: a {window_s:g} s analysis window holds "
-                              f"{lo * window_s:.3g} periods of its lowest frequency {lo:g} Hz; it needs at least "
-                              f"{MIN_PERIODS_PER_WINDOW:g} (LO >= {MIN_PERIODS_PER_WINDOW / window_s:g} Hz at this "
-                              f"window), or a window of at least {MIN_PERIODS_PER_WINDOW / max(lo, 1e-300):.3g} s")
-        n_win = int(round(window_s * fs))
-        if duration < 4 * window_s or n_win < 16:
-            raise ConfigError(f"{source}: the record is {duration:.4g} s at {fs:g} Hz, {duration * lo:.3g} periods "
-                              f"of the band's lowest frequency {lo:g} Hz; the detector needs at least 4 analysis "
-                              f"windows of {window_s:g} s ({4 * window_s:g} s, "
-                              f"{4 * window_s * lo:.3g} periods) and 16 samples per window")
-        hop = max(1, int(round(hop_fraction * n_win)))
-        w = np.hanning(n_win)
-        corr = tuple(float(np.dot(w[:n_win - k * hop], w[k * hop:]) / np.dot(w, w))
-                     for k in range(0, (n_win - 1) // hop + 1))
-        resolution = fs / n_win
-        return cls(fs=fs, t0=float(t[0]), band=(lo, hi), window_s=window_s,
-                   zero_pad=int(zero_pad), n_win=n_win, hop=hop, nfft=int(zero_pad) * n_win,
-                   resolution_Hz=resolution, df=fs / (int(zero_pad) * n_win),
-                   guard_Hz=2.0 * resolution if guard_Hz is None else float(guard_Hz),
-                   record_lobe_Hz=2.0 / (t.size / fs), frames_per_window=max(2, int(round(n_win / hop))),
-                   onset_frames=max(2, int(round(2 * n_win / hop))), threshold_dB=float(threshold_dB),
-                   fit_threshold_dB=float(fit_threshold_dB), present_threshold=float(present_threshold),
-                   min_floor=float(min_floor), exclude_supply_harmonics=bool(exclude_supply_harmonics),
-                   frame_correlation=corr)
 
 
 def detect(t, i_alpha, i_beta, omega=None, band=(20.0, 400.0), *, window_s=0.25, hop_fraction=0.125,
@@ -376,189 +289,6 @@ def _label(res, fit, s):
     return "none"
 
 
-def _onset_frame(above, need):
-    """The onset frame: the start of the first run of ``need`` above-threshold frames (or of a run reaching the
-    record's end), else of the longest run; None without any above-threshold frame."""
-    m = np.concatenate(([False], above, [False])).astype(int)
-    d = np.diff(m)
-    starts, ends = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
-    runs = list(zip(starts.tolist(), (ends - starts).tolist()))
-    if not runs:
-        return None
-    qualifying = [start for start, length in runs if length >= need or start + length == above.size]
-    return qualifying[0] if qualifying else max(runs, key=lambda r: r[1])[0]
-
-
-@dataclass
-class GrowthFit:
-    """The fit ln A = b + σ·t over the frames ``t`` (module docstring, "Onset, growth rate, frequency")."""
-
-    sigma: float              # growth rate σ [1/s]
-    b: float                  # intercept of ln A
-    G: float                  # the window's weighting of e^(στ)
-    t: np.ndarray             # frame-centre times of the fitted frames [s]
-    on_growth_segment: bool   # fitted on the growth segment (else: on all above-threshold frames from the onset)
-    stderr: float = math.nan  # standard error of σ [1/s] (correlated frames, scaled by the misfit)
-    interval: tuple = (math.nan, math.nan)  # the CONFIDENCE_LEVEL interval of σ [1/s]
-    n_eff: float = math.nan   # the fitted frames' number of independent noise draws
-
-
-def _t_quantile(p, nu):
-    """Student's t quantile of probability ``p`` (0.95, 0.975 or 0.995) at ``nu`` degrees of freedom: the normal
-    quantile z with the Cornish-Fisher terms in 1/ν (Abramowitz & Stegun 26.7.5), to 1 % for ν ≥ 3 and
-    conservative (too wide) below."""
-    z = {0.975: 1.959963984540054, 0.95: 1.6448536269514722, 0.995: 2.5758293035489004}[p]
-    nu = max(float(nu), 1.0)
-    return (z + (z ** 3 + z) / (4 * nu) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * nu ** 2)
-            + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * nu ** 3))
-
-
-def _correlation(frames, corr):
-    """The correlation matrix of the noise of the ``frames`` (indices): corr[|Δframe|], 0 beyond the window."""
-    lag = np.abs(frames[:, None] - frames[None, :])
-    r = np.asarray(corr)
-    return np.where(lag < r.size, r[np.minimum(lag, r.size - 1)], 0.0)
-
-
-def _gls(tt, y, sd, frames, corr, degree):
-    """Generalized least squares of ``y`` on a polynomial of ``degree`` in ``tt``, the errors of standard
-    deviation ``sd`` and correlation corr[|Δframe|] between frames → (coefficients, highest power first; their
-    covariance scaled by max(1, χ²/(n − p)); n_eff)."""
-    R = _correlation(frames, corr)
-    cov = sd[:, None] * sd[None, :] * R + np.diag(1e-12 * sd ** 2)
-    L = np.linalg.cholesky(cov)
-    tc = tt - tt.mean()
-    X = np.vander(tc, degree + 1)
-    Xw, yw = np.linalg.solve(L, X), np.linalg.solve(L, y)
-    beta, *_ = np.linalg.lstsq(Xw, yw, rcond=None)
-    resid = yw - Xw @ beta
-    n, p = y.size, degree + 1
-    scale = max(1.0, float(resid @ resid) / (n - p)) if n > p else 1.0
-    cov_beta = scale * np.linalg.inv(Xw.T @ Xw)
-    n_eff = float(n * n / np.sum(R))  # the variance of a mean of n correlated draws is Σ R / n² of one
-    if degree == 1:  # back to the intercept at t = 0
-        beta = np.array([beta[0], beta[1] - beta[0] * tt.mean()])
-    return beta, cov_beta, n_eff
-
-
-def _growth_fit(A, A_max, floor, sel, j_on, t_frames, window, s, a_read):
-    """The growth rate of the tracked amplitude ``A`` (maximum ``A_max`` over the frames ``sel``, from the onset
-    frame ``j_on``) on its growth segment, with its interval (module docstring). ``a_read``: the spectrum read
-    at the smoothed frequency (:func:`_read_at_track`), which the second pass fits."""
-    j_max = int(np.argmax(np.where(sel, A, -1.0)))
-    # growth segment: onset up to the first frame reaching half the maximum
-    reach = np.nonzero(sel & (A >= 0.5 * A_max))[0]
-    j_half = int(reach[0]) if reach.size else j_max
-    # the growth fit reaches below the detection threshold, down to fit_threshold_dB, back to the start of the
-    # onset run's rise
-    fit_ok = (A / floor) ** 2 >= 10.0 ** (s.fit_threshold_dB / 10.0)
-    j_fit = j_on
-    while j_fit > 0 and fit_ok[j_fit - 1]:
-        j_fit -= 1
-    idx = np.arange(A.size)
-    grow = fit_ok & (idx >= j_fit) & (idx < j_half) & (A > 0)
-    on_growth_segment = np.count_nonzero(grow) >= s.frames_per_window
-    frames = np.nonzero(grow if on_growth_segment else sel & (A > 0))[0]
-    if on_growth_segment:
-        frames = _straight_part(frames, A, floor, t_frames, s)
-    stderr, interval, n_eff = math.nan, (math.nan, math.nan), math.nan
-    if frames.size >= 3 and np.ptp(t_frames[frames]) > 0:
-        # first pass: the frames' own peaks, weighted by their own amplitudes
-        beta, cov, n_eff = _gls(t_frames[frames], np.log(A[frames]), floor[frames] / (math.sqrt(2.0) * A[frames]),
-                                frames, s.frame_correlation, 1)
-        if on_growth_segment and beta[0] > 0:
-            beta, cov, n_eff, frames = _envelope_fit(a_read, floor, t_frames, (beta, cov, n_eff, frames), s)
-        sigma, b = float(beta[0]), float(beta[1])
-        stderr = math.sqrt(float(cov[0, 0]))
-        half = _t_quantile(0.5 + 0.5 * CONFIDENCE_LEVEL, max(frames.size - 2.0, 1.0)) * stderr
-        interval = (sigma - half, sigma + half)
-    else:
-        lA = np.log(A[frames])
-        sigma, b = 0.0, float(lA.mean()) if lA.size else math.nan
-    tt = t_frames[frames]
-    tau = (np.arange(s.n_win) - 0.5 * (s.n_win - 1)) / s.fs
-    G = float(np.sum(window * np.exp(sigma * tau)) / np.sum(window))
-    return GrowthFit(sigma=sigma, b=b, G=G, t=tt, on_growth_segment=bool(on_growth_segment), stderr=stderr,
-                     interval=interval, n_eff=n_eff)
-
-
-def _envelope_fit(a_read, floor, t_frames, first, s):
-    """The growth fit's second pass, free of the selection bias of the first (frames chosen by their own noisy
-    amplitude, peaks maximised over bins): the power a² read at the smoothed frequency is fitted by its expectation μ = e^{2(b + σt)} + floor² (a line in complex Gaussian noise of E|N|² = floor²),
-    by Gauss-Newton generalized least squares with var a² = 2A²·floor² + floor⁴ and the frames' correlation,
-    over the frames from where the fitted envelope reaches the floor (0 dB, chosen by the fit, never by a
-    frame's own value; at most two windows before the first pass's start) to the first pass's top.
-    ``first``: the first pass's (β, covariance, n_eff, frames), returned where the iteration fails.
-    Returns (β = (σ, b), the covariance of (σ, ·), n_eff, the frames)."""
-    beta, frames = first[0], first[3]
-    top, start0 = int(frames[-1]), int(frames[0])
-    y = a_read ** 2
-    # one floor for the fit: the per-frame median of ~n_bins/zero_pad independent bins scatters by ~7 %, which
-    # moves the low frames' μ by more than their own noise; the floor of white noise does not change over a
-    # few windows, so its median over the fitted span (± two windows) is the better estimate
-    near = slice(max(start0 - 4 * s.frames_per_window, 0), top + 2 * s.frames_per_window + 1)
-    floor = np.full(floor.shape, float(np.median(floor[near])))
-    sig, b = float(beta[0]), float(beta[1])
-    result, lo_prev = first, None
-    for _ in range(4):  # outer: the frames from the current envelope's 0 dB crossing; inner: Gauss-Newton on them
-        reach = np.nonzero(np.exp(2.0 * (b + sig * t_frames[:top + 1])) >= floor[:top + 1] ** 2)[0]
-        lo = max(int(reach[0]) if reach.size else start0, start0 - 2 * s.frames_per_window, 0)
-        if lo == lo_prev:
-            break
-        lo_prev, fr = lo, np.arange(lo, top + 1)
-        if fr.size < s.frames_per_window:
-            return first
-        tt, f2 = t_frames[fr], floor[fr] ** 2
-        tm = float(tt.mean())
-        R = _correlation(fr, s.frame_correlation)
-        bm = b + sig * tm  # the intercept at the mean time
-        for _ in range(50):
-            A2 = np.exp(2.0 * (bm + sig * (tt - tm)))
-            J = np.column_stack((2.0 * A2 * (tt - tm), 2.0 * A2))  # dμ/dσ, dμ/d(b at the mean time)
-            sd = np.sqrt(2.0 * A2 * f2 + f2 ** 2)
-            L = np.linalg.cholesky(sd[:, None] * sd[None, :] * R + np.diag(1e-12 * sd ** 2))
-            Jw, ew = np.linalg.solve(L, J), np.linalg.solve(L, y[fr] - A2 - f2)
-            step = np.linalg.lstsq(Jw, ew, rcond=None)[0]
-            step *= min(1.0, 0.5 / max(float(np.max(np.abs(step * [np.ptp(tt), 1.0]))), 1e-300))  # damped
-            sig, bm = sig + float(step[0]), bm + float(step[1])
-            if np.max(np.abs(step)) < 1e-7:
-                break
-        else:
-            return first  # no convergence: keep the first pass
-        b = bm - sig * tm
-        resid = ew - Jw @ step
-        chi2 = float(resid @ resid) / (fr.size - 2)
-        result = (np.array([sig, b]), max(1.0, chi2) * np.linalg.inv(Jw.T @ Jw), float(fr.size ** 2 / np.sum(R)), fr)
-    return result if result[0][0] > 0 else first
-
-
-def _straight_part(frames, A, floor, t_frames, s):
-    """The growth segment's frames shortened from its top, half a window at a time, while ln A bends
-    significantly downwards there (the quadratic term of a fit below −CURVATURE_Z standard errors: the
-    saturation has begun), keeping at least one window's worth: the growth is measured where it is."""
-    step = max(1, s.frames_per_window // 2)
-    while frames.size - step >= s.frames_per_window:
-        tt, lA = t_frames[frames], np.log(A[frames])
-        sd = floor[frames] / (math.sqrt(2.0) * A[frames])
-        beta, cov, _ = _gls(tt, lA, sd, frames, s.frame_correlation, 2)
-        if beta[0] >= -CURVATURE_Z * math.sqrt(float(cov[0, 0])):
-            break
-        frames = frames[:-step]
-    return frames
-
-
-def _onset_time(fit, j_on, t_frames, A_thr, n_samples, s):
-    """When the fitted envelope crosses ``A_thr``, if the fit agrees with the frames; else the onset frame's
-    centre, or the record's start if the line is there from the first frame (module docstring)."""
-    t_start, t_end = s.t0, s.t0 + (n_samples - 1) / s.fs
-    onset = float(t_frames[j_on]) if j_on > 0 else t_start
-    if fit.sigma > 0 and fit.on_growth_segment:
-        crossing = (math.log(A_thr * fit.G) - fit.b) / fit.sigma
-        if abs(crossing - float(t_frames[j_on])) <= s.n_win / s.fs:  # a fit that agrees with the frames
-            onset = min(max(crossing, t_start), t_end)
-    return onset
-
-
 def _confidence(A, sel, after, A_max, snr_dB, fit, s):
     """The confidence's factors of a line (module docstring, "Confidence and verdict")."""
     c_snr = min(max((snr_dB - s.threshold_dB) / 10.0, 0.0), 1.0)
@@ -667,38 +397,3 @@ def _method(best, r, s, fe, with_harmonics):
     if r.resolution:
         method += "; " + ("resolved: " if r.frequency_resolved else "frequency unresolved: ") + r.resolution
     return method
-
-
-def band_from_config(params, margin=0.2):
-    """A band around the drivetrain's oscillatory mechanical modes (``models.analysis.stability.modes``): from
-    (1 − margin)·lowest to (1 + margin)·highest of the axle, drivetrain-symmetric and clutch modes.
-    Returns ``((lo, hi), modes)`` with ``modes`` a list of (name, frequency_Hz, growth_rate_1_per_s)."""
-    from .. import stability as st
-    mode_list = st.modes(params)
-    mech = [(m.name, m.frequency_Hz, m.growth_rate) for m in mode_list
-            if m.name.startswith(("axle", "drivetrain", "clutch")) and m.frequency_Hz > 0]
-    if not mech:
-        raise ConfigError("the config's drivetrain has no oscillatory mechanical mode to set the band from")
-    fs_ = [m[1] for m in mech]
-    return ((1.0 - margin) * min(fs_), (1.0 + margin) * max(fs_)), mech
-
-
-def _band_pair(band):
-    """``band`` given to :func:`detect` as a pair of numbers [Hz] → (lo, hi); a string or anything else refused."""
-    if (isinstance(band, (str, bytes)) or not hasattr(band, "__len__") or len(band) != 2
-            or not all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) for v in band)):
-        hint = " (for \"LO:HI\" text use parse_band)" if isinstance(band, str) else ""
-        raise ConfigTypeError(f"detect(band={band!r:.60}): a {type(band).__name__}; must be a pair of numbers "
-                              f"(lo, hi) in Hz, e.g. (20.0, 400.0){hint}")
-    return float(band[0]), float(band[1])
-
-
-def parse_band(text):
-    """``"LO:HI"`` [Hz] → (lo, hi)."""
-    try:
-        lo, hi = (float(v) for v in text.split(":"))
-    except ValueError:
-        raise ConfigError(f"--band {text!r}: expected LO:HI in Hz, e.g. 20:400") from None
-    if not (0 <= lo < hi and math.isfinite(hi)):
-        raise ConfigError(f"--band {text!r}: needs 0 <= LO < HI")
-    return lo, hi
