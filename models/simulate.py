@@ -45,6 +45,32 @@ def _check_current_loops(vehicle):
             raise ConfigError(f"{name}: {exc}") from None
 
 
+def check_rod_step(vehicle, solver):
+    """Refuse a rod vehicle (``locomotive.rod_stiffness``) whose rods' modes (the bogies and the car body on their
+    rods alone, ``models.vehicle_rods.rod_matrices``) lie outside RK4's stability region at ``simulation.h``: an
+    explicit run would blow up numerically. Named, with the largest h the rods allow."""
+    import numpy as np
+    from .checks import EXPLICIT_SOLVERS, _rk4_h_max, rk4_amplification
+    from .vehicle_rods import rod_matrices
+    if not vehicle.rods or solver not in EXPLICIT_SOLVERS:
+        return
+    M, K, D = rod_matrices(vehicle)
+    n = M.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    lam = np.linalg.eigvals(A)
+    lam = lam[(np.abs(lam) > 0.0) & (lam.real <= 1e-9 * np.abs(lam))]
+    h = vehicle.simulation.h
+    amp = rk4_amplification(lam * h)
+    if lam.size and np.any(amp > 1.0 + 1e-9):
+        worst = lam[int(np.argmax(amp))]
+        raise ConfigError(
+            f"locomotive.rod_stiffness = {vehicle.rod_stiffness!r} N/m (rod_damping = {vehicle.rod_damping!r} N s/m) "
+            f"with simulation.h = {h!r} s: the traction rods' mode λ = {worst.real:.4g} "
+            f"{'+' if worst.imag >= 0 else '-'} {abs(worst.imag):.4g}j 1/s ({abs(worst.imag) / (2 * np.pi):.4g} Hz) "
+            f"lies outside RK4's stability region (|R(λh)| = {float(np.max(amp)):.4g} > 1); the {solver} run would "
+            f"blow up numerically. Allowed here: simulation.h <= {_rk4_h_max(lam):.3g} s, or a softer rod")
+
+
 def simulate(params: DriveParameters | VehicleParameters, solver: str | None = None, progress: bool = True, *,
              allow_large: bool = False, timeseries_path=None) -> SimulationResult:
     """Run ``params`` with ``solver`` (default ``params.simulation.solver``): one drive (a ``DriveParameters``)
@@ -91,6 +117,7 @@ def simulate(params: DriveParameters | VehicleParameters, solver: str | None = N
         flags = {name: check_run(p, solver, allow_large=allow_large, emit=False).summary_flags
                  for name, p in zip(params.axle_names, params.axles)}
         _check_current_loops(params)
+        check_rod_step(params, solver)
     try:
         result = (_simulate_drive(params, solver, progress, stream_to) if is_drive else
                   simulate_vehicle(params, solver, progress))

@@ -56,6 +56,16 @@ def masses(v):
     return float(v.car_body_mass + v.trailing_mass), m_b
 
 
+def rod_matrices(v):
+    """(M, K, D) of the bogies and the car body on their rods alone, on (x of each bogie, x_c): the rods' share of
+    :func:`block_matrices` (no drives, no creep, no resistance); each rod k·(x_j − x_c) + c·(ẋ_j − ẋ_c)."""
+    m_c, m_b = masses(v)
+    nb = len(m_b)
+    stretch = np.hstack([np.eye(nb), -np.ones((nb, 1))])  # x_j − x_c of each rod
+    return (np.diag(np.append(m_b, m_c)), float(v.rod_stiffness) * stretch.T @ stretch,
+            float(v.rod_damping) * stretch.T @ stretch)
+
+
 def check_names(mbs, v, name):
     """Refuse a vehicle ``name`` whose bogie or rod names (``<name>_bogie1``, ``<name>_rod1``, …) ``mbs`` holds."""
     from .exudyn_drive.items import _item_names

@@ -313,3 +313,27 @@ def test_a_rod_vehicle_on_mounts_held_at_rest_equals_the_plain_one():
     print(f"measured: mounts held at rest vs plain {dev:.2e}")
     assert dev < 1e-9
     assert np.max(np.abs(plain["axle1.T_motor"])) > 1e3
+
+
+def test_a_rod_too_stiff_for_rk4s_step_is_refused_before_the_run(monkeypatch):
+    """One bogie on an undamped rod: its mode ω = √(k·(1/m_b + 1/m_c)) (by hand) lies on the imaginary axis, where
+    RK4 is stable up to |ωh| = 2√2 (|R(iy)|² = 1 − y⁶/72 + y⁸/576). A rod 5 % stiffer than the one that puts ωh
+    there is refused by name before the run, with h_max = 2√2/ω; 5 % softer passes; an implicit solver is not
+    refused."""
+    import re
+    sim = importlib.import_module("models.simulate")
+    v0 = rods(c=0.0, arrangement="Bo'", t_end=0.01)
+    h = v0.simulation.h
+    m_b = 15e3 + sum(p.wheelset.m for p in v0.axles)
+    k_edge = (2 * math.sqrt(2) / h) ** 2 / (1 / m_b + 1 / 56e3)
+    monkeypatch.setattr(sim, "simulate_vehicle", lambda *a, **k: pytest.fail("the run started"))
+    stiff = rods(k=1.05 * k_edge, c=0.0, arrangement="Bo'", t_end=0.01)
+    with pytest.raises(ConfigError, match=r"locomotive\.rod_stiffness = .* simulation\.h = .*RK4's stability") as exc:
+        sim.simulate(stiff, "reference", progress=False)
+    h_max = float(re.search(r"simulation\.h <= ([0-9.e+-]+) s", str(exc.value)).group(1))
+    omega = math.sqrt(1.05 * k_edge * (1 / m_b + 1 / 56e3))
+    print(f"measured: h_max {h_max:.4g} s, by hand 2√2/ω = {2 * math.sqrt(2) / omega:.4g} s")
+    assert h_max == pytest.approx(2 * math.sqrt(2) / omega, rel=2e-3)  # the message's 3 digits
+    sim.check_rod_step(rods(k=0.95 * k_edge, c=0.0, arrangement="Bo'", t_end=0.01), "reference")
+    sim.check_rod_step(stiff, "exudyn-implicit")
+    sim.check_rod_step(rods(k="rigid", c=0.0, arrangement="Bo'", t_end=0.01), "reference")
