@@ -232,8 +232,8 @@ def add_out_options(parser, base) -> None:
 def script_out(parser, args, inputs=()) -> Path:
     """The output folder of an example script whose ``parser`` has ``add_out_options``: ``--out``, or the
     numbered default. Checked as the commands check theirs (``prepare_out``, the same words), before any work:
-    a refusal is the parser's error (exit 2). Created (so that a second run started meanwhile takes the next
-    number) and said first: "output folder: ..."."""
+    a refusal is the parser's error (exit 2). Created at once, empty, and said first: "output folder: ...". (An
+    empty folder counts as free, so a second run started before this one writes anything takes the same folder.)"""
     base = Path(args.out_base)
     try:
         out = Path(args.out) if args.out else default_out(base, args.force)

@@ -105,7 +105,7 @@ def test_a_scripts_default_folder_is_numbered_where_it_holds_a_result(name, tmp_
     with pytest.raises(FolderDecided):
         module.main([])
     assert decided == [Path(f"{base}-2")]
-    assert Path(f"{base}-2").is_dir()  # made at once: a second run started meanwhile takes -3
+    assert Path(f"{base}-2").is_dir()  # made at once (empty: a second run started now would take it too)
     assert sorted(p.name for p in base.iterdir()) == ["earlier.csv"]
     first = capsys.readouterr().out.splitlines()[0]
     assert first == f"output folder: {base}-2, as {base} holds an earlier result (--out DIR to choose)"
