@@ -592,6 +592,13 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
     elif not isinstance(mounts, (list, tuple)) or len(mounts) != vehicle.n_axles:
         raise ValueError(f"add_vehicle(mounts={mounts!r:.80}): one mount per axle ({vehicle.n_axles}, front first; "
                          f"each an add_drive(mount=) (node, coordinate) or None), or None for none")
+    from .exudyn_drive.mount import _mount_spec
+    for i, mount in enumerate(mounts):  # each mount checked, too, before anything is added
+        if mount is not None:
+            try:
+                _mount_spec(mbs, mount, None)
+            except ValueError as exc:
+                raise ValueError(f"add_vehicle(mounts=...): axle{i + 1}'s {exc}") from None
     if vehicle.rods:
         check_names(mbs, vehicle, name)
     base = vehicle.axles[0]

@@ -337,3 +337,19 @@ def test_a_rod_too_stiff_for_rk4s_step_is_refused_before_the_run(monkeypatch):
     sim.check_rod_step(rods(k=0.95 * k_edge, c=0.0, arrangement="Bo'", t_end=0.01), "reference")
     sim.check_rod_step(stiff, "exudyn-implicit")
     sim.check_rod_step(rods(k="rigid", c=0.0, arrangement="Bo'", t_end=0.01), "reference")
+
+
+def test_a_bad_mount_is_refused_before_anything_is_added():
+    """add_vehicle(mounts=) with axle 3's mount a node that carries no body: refused naming the axle and the
+    mount, and the system holds only what it held before (no drive of axles 1 and 2 left behind)."""
+    from exudyn.itemInterface import Node1D
+    v = rods(t_end=0.1)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    nodes = _pitch_bodies(mbs, 4, 1e30)
+    bare = mbs.AddNode(Node1D(referenceCoordinates=[0.0], name="bare"))
+    before = (mbs.systemData.NumberOfNodes(), mbs.systemData.NumberOfObjects())
+    mounts = [(nodes[0], 0), (nodes[1], 0), (bare, 0), (nodes[3], 0)]
+    with pytest.raises(ValueError, match=r"axle3's mount = \(\d+, 0\): node \d+ carries no object"):
+        add_vehicle(mbs, v, mounts=mounts)
+    assert (mbs.systemData.NumberOfNodes(), mbs.systemData.NumberOfObjects()) == before
