@@ -165,8 +165,9 @@ def check_inputs_outside(out_dir: Path, inputs=(), what: str = "--out") -> None:
 
 
 def is_empty_folder(out_dir: Path) -> bool:
+    """No folder, or one holding nothing but a run's claim (``CLAIM``: this run's own, or one a killed run left)."""
     out_dir = Path(out_dir)
-    return not out_dir.exists() or (out_dir.is_dir() and not any(out_dir.iterdir()))
+    return not out_dir.exists() or (out_dir.is_dir() and all(p.name == CLAIM for p in out_dir.iterdir()))
 
 
 def prepare_out(out_dir: Path, force: bool, inputs=(), what: str = "--out") -> None:
@@ -194,21 +195,56 @@ MAX_NUMBERED = 10_000
 def default_out(base: Path, force: bool = False) -> Path:
     """The folder a command writes to when no ``--out`` is given: ``base`` if it is new or empty (or with
     ``force``), else the first of ``base-2``, ``base-3``, ... that is new or empty. A repeated run, or a
-    variant of it, never fails on an earlier result and never writes over it."""
+    variant of it, never fails on an earlier result and never writes over it; a run started while another
+    still computes takes the next number (the first holds its folder by a claim, ``CLAIM``, until it ends)."""
     base = Path(base)
-    if force or _free(base):
+    if force or _claim(base):
         return base
     for n in range(2, MAX_NUMBERED + 1):
         candidate = base.with_name(f"{base.name}-{n}")
-        if _free(candidate):
+        if _claim(candidate):
             return candidate
     raise ConfigError(f"{str(base)!r} and {base.name}-2 ... {base.name}-{MAX_NUMBERED} all hold results: give "
                       f"--out DIR, or clear old results")
 
 
 def _free(folder: Path) -> bool:
-    """A folder that does not exist (nor a dangling link by its name), or an empty one."""
+    """A folder that does not exist (nor a dangling link by its name), or an empty one (no claim in it either)."""
     return (not os.path.lexists(folder)) or (folder.is_dir() and not any(folder.iterdir()))
+
+
+#: The marker by which a run holds the default folder it chose until it ends (``default_out``): another run
+#: started meanwhile sees the folder taken and numbers its own. Removed when the process ends.
+CLAIM = ".running"
+
+
+def _claim(folder: Path) -> bool:
+    """Take ``folder`` for this run if it is free: made if new, then the claim created exclusively (two runs
+    racing for one folder: one gets it, the other moves on). Released at the process's end (``_release``).
+    A folder that cannot be made is returned as taken by nobody: ``prepare_out`` then says why."""
+    if not _free(folder):
+        return False
+    made = not os.path.lexists(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        os.close(os.open(folder / CLAIM, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+    except FileExistsError:
+        return False
+    except OSError:  # unwritable: the caller's prepare_out names the folder and the cause
+        return True
+    import atexit
+    atexit.register(_release, folder.resolve(), made)
+    return True
+
+
+def _release(folder: Path, made: bool) -> None:
+    """End a run's claim: the marker removed, and the folder too if this run made it and left it empty."""
+    try:
+        (folder / CLAIM).unlink(missing_ok=True)
+        if made and not any(folder.iterdir()):
+            folder.rmdir()
+    except OSError:  # the folder went away, or another process wrote into it: nothing to undo
+        pass
 
 
 def short_hash(spec) -> str:
@@ -232,8 +268,8 @@ def add_out_options(parser, base) -> None:
 def script_out(parser, args, inputs=()) -> Path:
     """The output folder of an example script whose ``parser`` has ``add_out_options``: ``--out``, or the
     numbered default. Checked as the commands check theirs (``prepare_out``, the same words), before any work:
-    a refusal is the parser's error (exit 2). Created at once, empty, and said first: "output folder: ...". (An
-    empty folder counts as free, so a second run started before this one writes anything takes the same folder.)"""
+    a refusal is the parser's error (exit 2). Created at once and said first: "output folder: ...". A default
+    folder is held by this run's claim until it ends (``default_out``): a run started meanwhile numbers its own."""
     base = Path(args.out_base)
     try:
         out = Path(args.out) if args.out else default_out(base, args.force)

@@ -1,5 +1,6 @@
 """Issue 13, class 1: no result is lost or overwritten without being asked, no input file ever."""
 import hashlib
+import os
 import json
 import shutil
 from pathlib import Path
@@ -122,3 +123,34 @@ def test_a_different_sweep_does_not_replace_sweep_csv_but_the_same_one_resumes(t
     assert "0 run, 2 already complete" in capsys.readouterr().out
     assert main([*args, "--param", "c2=50,70", "--force"]) == 0
     assert [r.split(",")[1] for r in (out / "sweep.csv").read_text().splitlines()[1:]] == ["50.0", "70.0"]
+
+
+def test_a_run_started_while_another_computes_takes_the_next_default_folder(tmp_path):
+    """Two runs of one command without --out, the second started before the first wrote anything: the first
+    holds its default folder by a claim, so the second numbers its own (both once wrote into out/base, the
+    later over the earlier). A folder holding only a claim is still empty for its own run's checks."""
+    from models.output import CLAIM, default_out, is_empty_folder, prepare_out
+    base = tmp_path / "out" / "base"
+    first = default_out(base)
+    second = default_out(base)
+    assert (first, second) == (base, tmp_path / "out" / "base-2")
+    assert (first / CLAIM).exists() and is_empty_folder(first)
+    prepare_out(first, force=False)  # the run's own check passes on its claimed folder
+
+
+def test_a_claim_ends_with_its_process_and_an_unused_folder_goes_with_it(tmp_path):
+    """A process that claimed a default folder and wrote nothing leaves no folder; one that wrote keeps its
+    files and no claim."""
+    import subprocess
+    import sys
+    code = ("import sys; from pathlib import Path; from models.output import default_out; "
+            "out = default_out(Path(sys.argv[1])); "
+            "(out / 'result.txt').write_text('x') if sys.argv[2] == 'write' else None")
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    for mode in ("nothing", "write"):
+        base = tmp_path / mode / "base"
+        subprocess.run([sys.executable, "-c", code, str(base), mode], check=True, env=env)
+        if mode == "nothing":
+            assert not base.exists()
+        else:
+            assert sorted(p.name for p in base.iterdir()) == ["result.txt"]

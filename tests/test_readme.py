@@ -146,7 +146,7 @@ def test_repeating_a_readme_command_takes_a_new_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     args = build_parser().parse_args(["simulate", "runs/base.toml"])
     first = output_folder(args, announce=False)
-    first.mkdir(parents=True)
+    first.mkdir(parents=True, exist_ok=True)  # held by the run's claim already
     (first / "timeseries.csv").write_text("t\n")
     second = output_folder(args, announce=False)
     assert first == Path("out/base") and second == Path("out/base-2")
