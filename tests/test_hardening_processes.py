@@ -115,22 +115,22 @@ def test_sweep_csv_is_current_after_every_finished_variant_and_after_ctrl_c(tmp_
     assert [r["status"] for r in sw.sweep_summary(out)] == ["ok", "ok", "pending"]
 
 
-def _terminal_sigint():
-    """In the child before it starts: SIGINT's default action, as under a terminal. A shell starting the tests as
-    a background job hands its children SIGINT ignored, and a Python started so (like one under ``nohup``) keeps
-    ignoring it, as it should: the package's Ctrl-C handling then never runs (the run finished, exit 0)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
+#: The command line as a terminal starts it: SIGINT's default action first. A shell starting the tests as a
+#: background job hands its children SIGINT ignored, and a Python started so (like one under ``nohup``) keeps
+#: ignoring it, as it should: the package's Ctrl-C handling then never runs (the run finished, exit 0). Set in
+#: the child itself, not by ``preexec_fn`` (not safe in a parent with threads).
+TERMINAL_CLI = ("import runpy, signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
+                "runpy.run_module('models.cli', run_name='__main__', alter_sys=True)")
 
 
 def _ctrl_c(tmp_path, args, marker):
     """Run the CLI ``args`` in its own process group, wait for ``marker`` on stderr (hang guard: 120 s), send
     SIGINT to the whole group as a terminal's Ctrl-C does, and return (rc, stderr, the output folder, the
-    process's children alive at the signal). The child starts with SIGINT's default action (``_terminal_sigint``)."""
+    process's children alive at the signal). The child starts with SIGINT's default action (``TERMINAL_CLI``)."""
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "models.cli", *args, "--out", str(out)], cwd=ROOT, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            preexec_fn=_terminal_sigint)
+    proc = subprocess.Popen([sys.executable, "-c", TERMINAL_CLI, *args, "--out", str(out)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
     err, kids = "", []
     try:
         deadline = time.monotonic() + 120

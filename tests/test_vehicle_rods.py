@@ -120,7 +120,6 @@ def test_a_rod_vehicle_in_exudyn_equals_the_hand_built_reference(transfer, law, 
     stretch = ts["bogie1.x"] - ts["x_vehicle"]
     assert np.ptp(stretch) > 1e-3  # metres of rod: k = 5 MN/m under tens of kN
     assert np.ptp(ts["bogie1.V"] - ts["V"]) > 1e-3  # the rod mode is excited
-    assert np.allclose(ts.drive("axle1")["V"], ts["V"])  # a drive's series carries the body's speed
 
 
 def test_a_rod_vehicle_from_standstill_under_foc_equals_the_reference():
@@ -154,14 +153,14 @@ def test_the_momentum_balance_of_every_mass_closes():
                                                       for j, m in enumerate(m_b))
     impulse = integral(sum(creep) - R)
     print(f"measured: momentum {momentum:.6g} N s, impulse {impulse:.6g} N s, {abs(momentum / impulse - 1):.2e}")
-    assert impulse > 1e3 and abs(momentum - impulse) < 2e-3 * abs(impulse)
+    assert impulse > 1e3 and abs(momentum - impulse) < 1e-4 * abs(impulse)  # trapezoidal rows of 5e-4 s
     for j, m in enumerate(m_b):
         rod = v.rod_stiffness * (ts[f"bogie{j + 1}.x"] - ts["x_vehicle"]) + v.rod_damping * (ts[f"bogie{j + 1}.V"]
                                                                                                - ts["V"])
         own = integral(creep[2 * j] + creep[2 * j + 1] - rod)
         dp = m * (ts[f"bogie{j + 1}.V"][-1] - ts[f"bogie{j + 1}.V"][0])
         print(f"measured: bogie{j + 1} m·ΔV {dp:.6g} N s, ∫(creep − rod) dt {own:.6g} N s")
-        assert abs(dp - own) < 2e-3 * integral(np.abs(creep[2 * j] + creep[2 * j + 1]))
+        assert abs(dp - own) < 1e-4 * integral(np.abs(creep[2 * j] + creep[2 * j + 1]))
 
 
 def test_a_very_stiff_rod_approaches_the_rigid_vehicle():

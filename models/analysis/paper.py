@@ -53,7 +53,7 @@ def run_paper(params, out_dir: Path, solver, jobs, progress=True, extra_sections
     sat_bar = StudyProgress("paper: saturation runs", max(1, len(good)), enabled=progress)
     for o, row in zip(good, rows):
         try:
-            ts_sat, merit = saturation_run(o.result.params, o.result.params.simulation.t_end)
+            ts_sat, merit = saturation_run(o.result.params, o.result.params.simulation.t_end, SATURATION_T_END)
             sat_runs[o.name] = ts_sat
             row.update(merit)
         except Exception as exc:  # the variant has no operating point, or the run diverged: say so
