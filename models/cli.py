@@ -127,6 +127,12 @@ def output_folder(args, params=None, announce=True) -> Path:
 def cmd_paper(args) -> int:
     from .analysis.paper import run_paper
 
+    if args.matrix and args.axle_load:
+        raise ConfigError("--matrix and --axle-load are two studies: give one (each writes its own folder)")
+    for flag, value in (("--s0", args.s0), ("--k2", args.k2)):
+        if value is not None and not args.axle_load:
+            raise ConfigError(f"{flag} {','.join(f'{v:g}' for v in value)}: only with --axle-load (the grid of "
+                              f"the axle-load map); the paper's study takes s0 and k2 from the config")
     overrides = list(args.set or [])
     params = load_config(args.config, overrides) if args.config else loads_config("", overrides)
     solver = args.solver or "exudyn-rk4"
@@ -550,9 +556,30 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
+def _warn_repeated_sets(args) -> None:
+    """A key given twice by ``--set`` (the last one is used), or ``--solver`` beside ``--set simulation.solver``,
+    is said before the run: one of the two values is silently dropped otherwise."""
+    from .parameters import parse_override
+    seen = {}
+    for item in getattr(args, "set", None) or ():
+        try:
+            section, key, _ = parse_override(item)
+        except ConfigError:
+            continue  # refused with its message when the config is loaded
+        name = f"{section.strip()}.{key.strip()}"
+        if name in seen and seen[name] != item:
+            print(f"wheelset-drive: warning: --set {name} given twice ({seen[name]!r}, then {item!r}): the last one "
+                  f"is used", file=sys.stderr)
+        seen[name] = item
+    if getattr(args, "solver", None) and "simulation.solver" in seen:
+        print(f"wheelset-drive: warning: --solver {args.solver} and --set {seen['simulation.solver']!r} both name "
+              f"the solver: --solver {args.solver} is used", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    _warn_repeated_sets(args)
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():
@@ -572,7 +599,10 @@ def main(argv=None) -> int:
         print(f"wheelset-drive: error: a numeric overflow ({type(exc).__name__}: {exc}): the parameters are far "
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        if args.command == "runup" and getattr(exc, "result", None) is not None:  # it says what it wrote
+            print(f"\nwheelset-drive: {exc}", file=sys.stderr)
+            return 130
         key = args.command + (" --matrix" if getattr(args, "matrix", False) else
                               " --axle-load" if getattr(args, "axle_load", False) else "")
         print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(key, INTERRUPTED[None])}", file=sys.stderr)

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import ConfigError
+from .parameters import SOLVERS, ConfigError
 
 #: the run-up test's tolerance on time and distance against the hand integration (issue 20)
 RUNUP_RTOL = 0.02
@@ -244,7 +244,7 @@ def run_runup(config, out=None, speed_kmh=None, solver=None, overrides=(), progr
     import time
 
     from .output import write_run
-    from .simulate import simulate
+    from .simulate import SimulationInterrupted, simulate
     from .vehicle import load_vehicle_config
     vehicle = load_vehicle_config(config, list(overrides))
     c = vehicle.axles[0].control
@@ -253,11 +253,21 @@ def run_runup(config, out=None, speed_kmh=None, solver=None, overrides=(), progr
     if speed_kmh is None and not c.speed_control:
         raise ConfigError("give --speed KM/H: without control.speed_control there is no v_ref to run up to")
     v = speed_kmh / 3.6 if speed_kmh else 0.95 * c.v_ref
+    if c.speed_control and v > c.v_ref:
+        raise ConfigError(f"--speed {3.6 * v:g} km/h: above control.v_ref = {c.v_ref:g} m/s ({3.6 * c.v_ref:.4g} km/h), "
+                          f"where the speed controller holds the train; allowed: 0 < --speed <= {3.6 * c.v_ref:.4g}")
+    hand = hand_runup(vehicle, v)
+    _check_duration(vehicle, hand, v)
     out = Path(out or f"out/{Path(config).stem}-runup")
     out.mkdir(parents=True, exist_ok=True)
-    hand = hand_runup(vehicle, v)
     t0 = time.perf_counter()
-    result = simulate(vehicle, solver, progress=progress)
+    try:
+        result = simulate(vehicle, solver, progress=progress)
+    except SimulationInterrupted as exc:  # Ctrl-C: the rows so far, summary.json status "interrupted"
+        write_run(out, exc.result)
+        raise SimulationInterrupted(f"{exc}: written to {out}/ (summary.json status \"interrupted\"); runup does "
+                                    f"not resume: rerun it with --force to replace this partial result",
+                                    exc.result) from None
     wall = time.perf_counter() - t0
     write_run(out, result)
     cmp = compare(result.timeseries, vehicle, v, hand)
@@ -268,6 +278,16 @@ def run_runup(config, out=None, speed_kmh=None, solver=None, overrides=(), progr
     (out / "runup.json").write_text(json.dumps(report, indent=2) + "\n")
     plot_runup(result.timeseries, vehicle, hand, out / "runup.png", title=Path(config).stem)
     return cmp, out, report
+
+
+def _check_duration(vehicle, hand, v):
+    """Refuse, before the run, a simulation.t_end shorter than the hand integration's time to ``v``: the run
+    could not reach the speed it is to be compared at."""
+    t_end = vehicle.simulation.t_end
+    if hand.t[-1] > t_end:
+        raise ConfigError(f"simulation.t_end = {t_end:g} s: the hand integration reaches {3.6 * v:.4g} km/h only at "
+                          f"t = {hand.t[-1]:.4g} s, so the run could not be compared there; allowed: a t_end above "
+                          f"{hand.t[-1]:.4g} s (e.g. --set simulation.t_end={1.1 * hand.t[-1]:.0f}), or a lower --speed")
 
 
 def report_line(cmp, out, report) -> str:
@@ -299,7 +319,7 @@ def add_arguments(p) -> None:
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default: out/<config name>-runup)")
     p.add_argument("--speed", type=float, default=None, metavar="KM/H",
                    help="compare at this speed [km/h] (default: 0.95 × the speed controller's v_ref)")
-    p.add_argument("--solver", default=None, help="reference | exudyn-rk4 | exudyn-implicit (default: the config's)")
+    p.add_argument("--solver", default=None, choices=SOLVERS, help="solver (default: simulation.solver of the config)")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                    help="override one parameter (repeatable)")
 

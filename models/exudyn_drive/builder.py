@@ -54,6 +54,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     (``models.exudyn_drive.mount``). ``None``: both sit on the ground.
     """
     _check_forms(gear, creep_function, motor)
+    _check_system_and_params(mbs, params)
     if params.vehicle.external and vehicle_node is None:
         raise ValueError("vehicle.external = true without add_drive(vehicle_node=): the drive's vehicle speed is to "
                          "come from your vehicle node; pass it, or set vehicle.external = false (V the constant "
@@ -88,6 +89,22 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     mbs.variables.setdefault(DRIVES_KEY, []).append(name)
     items.item_names = sorted(n for n in _item_names(mbs) if n.startswith(name + "."))
     return items
+
+
+def _check_system_and_params(mbs, params):
+    """Refuse, by name, a system that is not an ``exu.MainSystem`` or parameters that are not a
+    ``DriveParameters`` (a path, a dict, a vehicle's parameters)."""
+    import exudyn as exu
+
+    from ..parameters import ConfigTypeError, DriveParameters
+    if not isinstance(mbs, exu.MainSystem):
+        raise ConfigTypeError(f"add_drive(mbs={mbs!r:.60}): a {type(mbs).__name__}; must be an exudyn MainSystem "
+                              f"(SC = exu.SystemContainer(); mbs = SC.AddSystem())")
+    if not isinstance(params, DriveParameters):
+        hint = ("a vehicle's parameters: use models.vehicle.add_vehicle" if hasattr(params, "axles") else
+                "load them with load_config(path) or build DriveParameters(...)")
+        raise ConfigTypeError(f"add_drive(params={params!r:.60}): a {type(params).__name__}; must be a "
+                              f"DriveParameters ({hint})")
 
 
 def _check_forms(gear, creep_function, motor):
