@@ -191,7 +191,7 @@ def _detect_effort_runup(cli, signals_csv):
     d = ["detect", "s.csv", "--out", "o"]
     def nan_rows(k, row):
         return [row[0], "nan", row[2]] if 100 <= k < 110 else row
-    cli("D01-nan-rows", d, files={"s.csv": signals_csv(bad=nan_rows)}, words=("s.csv", "row", "nan"))
+    cli("D01-nan-rows", d, files={"s.csv": signals_csv(bad=nan_rows)}, words=("s.csv", "line", "nan"))
     cli("D02-one-row", d, files={"s.csv": "t,i_s_alpha,i_s_beta\n0,1,0\n"}, words=("s.csv", "1"))
     cli("D03-unsorted-time", d, files={"s.csv": signals_csv(bad=lambda k, r: [f"{(4000 - k) / 2000:.6f}"] + r[1:])},
         words=("s.csv", "t", "increas"))
@@ -206,14 +206,14 @@ def _detect_effort_runup(cli, signals_csv):
     cli("D12-folder-as-signals", ["detect", "s", "--out", "o"], files={"s/x": "1"}, words=("'s'", "folder"))
     cli("D13-non-utf8", d, files={"s.csv": b"t,i_s_alpha,i_s_beta\n0,1,\xff\n"}, words=("s.csv",))
     cli("D14-text-in-data", d, files={"s.csv": signals_csv(bad=lambda k, r: ["a", "b", "c"] if k == 7 else r)},
-        words=("s.csv", "row"))
+        words=("s.csv", "line 9", "'a'"))
     cli("D15-repeated-time", d, files={"s.csv": signals_csv(bad=lambda k, r: ["0.5"] + r[1:] if k in (5, 6) else r)},
         words=("s.csv", "t"))
     cli("D16-inf-value", d, files={"s.csv": signals_csv(bad=lambda k, r: [r[0], "inf", r[2]] if k == 9 else r)},
         words=("s.csv", "inf"))
     cli("D17-config-missing", d + ["--config", "nope.toml"], files={"s.csv": signals_csv()}, words=("nope.toml",))
     cli("D18-ragged-row", d, files={"s.csv": signals_csv(bad=lambda k, r: r[:2] if k == 11 else r)},
-        words=("s.csv", "row"))
+        words=("s.csv", "line 13", "fields"))
     cli("D19-valid", d, files={"s.csv": signals_csv()}, expect="run")
     cli("D20-window-too-long", d + ["--window", "100"], files={"s.csv": signals_csv()}, words=("--window", "100"),
         expect="refuse")
@@ -243,7 +243,7 @@ def _detect_effort_runup(cli, signals_csv):
     cli("U08-set-bad", u + ["--set", "simulation.t_end=abc"], words=("simulation.t_end", "abc"))
     cli("U09-speed-above-v_ref", u + ["--speed", "150"], words=("--speed", "150", "v_ref"), timeout=180)
     cli("U10-t_end-too-short", u + ["--set", "simulation.t_end=50"], words=("simulation.t_end", "50"), timeout=180)
-    cli("U11-speed-beyond-F=R", u + ["--speed", "139.9", "--set", "control.v_ref=1000"], words=("--speed",),
+    cli("U11-speed-beyond-F=R", u + ["--speed", "400", "--set", "control.v_ref=1000"], words=("400",),
         expect="refuse", timeout=180)
 
 

@@ -59,31 +59,55 @@ def test_runup_above_the_speed_controller_s_target_is_refused_before_the_run(tmp
     assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
-def test_runup_shorter_than_the_hand_integration_is_refused_before_the_run(tmp_path, capsys):
-    # the hand integration reaches 133 km/h (0.95 v_ref) after about 190 s (docs/vehicle.md: 140 km/h at 213 s)
+class _Reached(Exception):
+    """Raised by the stand-in simulate: the run would start."""
+
+
+@pytest.fixture
+def fake_runup(monkeypatch):
+    """run_runup with a stand-in hand integration (190 s to the speed; the real one computes the steady effort
+    curve, seconds of work) and a simulate that records its call: no simulation runs."""
+    import importlib
+    import types
+
+    import numpy as np
+    runup, sim = importlib.import_module("models.runup"), importlib.import_module("models.simulate")
+    calls = {"simulate": 0, "written": []}
+    monkeypatch.setattr(runup, "hand_runup", lambda vehicle, v: types.SimpleNamespace(t=np.array([0.0, 190.0])))
+
+    def simulate(*args, **kwargs):
+        calls["simulate"] += 1
+        raise _Reached
+
+    monkeypatch.setattr(sim, "simulate", simulate)
+    monkeypatch.setattr(importlib.import_module("models.output"), "write_run",
+                        lambda out, result: calls["written"].append((out, result)))
+    return runup, sim, calls
+
+
+def test_runup_shorter_than_the_hand_integration_is_refused_before_the_run(fake_runup, tmp_path, capsys):
+    runup, _, calls = fake_runup
     assert main(["runup", RUNUP, "--set", "simulation.t_end=50", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
-    assert "simulation.t_end = 50 s: the hand integration reaches 133 km/h only at t = " in err
-    t_hand = float(err.split("only at t = ")[1].split(" s")[0])
-    assert 150 < t_hand < 213
+    assert "simulation.t_end = 50 s: the hand integration reaches 133 km/h only at t = 190 s" in err
+    assert "a t_end above 190 s" in err and calls["simulate"] == 0
+    with pytest.raises(_Reached):  # a t_end beyond the hand integration's time goes on to the run
+        runup.run_runup(RUNUP, tmp_path / "p", overrides=["simulation.t_end=191"], progress=False)
+    assert calls["simulate"] == 1
 
 
-def test_runup_ctrl_c_writes_the_rows_so_far_and_says_it_does_not_resume(tmp_path, monkeypatch):
-    import models.output as output
-    import models.simulate as sim
+def test_runup_ctrl_c_writes_the_rows_so_far_and_says_it_does_not_resume(fake_runup, tmp_path, monkeypatch):
     from models.results import SimulationInterrupted
-    from models.runup import run_runup
+    runup, sim, calls = fake_runup
     partial = object()
 
     def interrupted(*args, **kwargs):
         raise SimulationInterrupted("interrupted at t = 3 s", partial)
 
-    written = []
     monkeypatch.setattr(sim, "simulate", interrupted)
-    monkeypatch.setattr(output, "write_run", lambda out, result: written.append((out, result)))
     with pytest.raises(SimulationInterrupted, match=r"interrupted at t = 3 s: written to .*runup does not resume"):
-        run_runup(RUNUP, tmp_path / "o", progress=False)
-    assert written == [(tmp_path / "o", partial)]
+        runup.run_runup(RUNUP, tmp_path / "o", progress=False)
+    assert calls["written"] == [(tmp_path / "o", partial)]
 
 
 @pytest.mark.parametrize("call, words", [

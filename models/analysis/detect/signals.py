@@ -106,7 +106,7 @@ def read_signals(path, allow_large=False):
     rows = []
     with open(path, encoding="utf-8") as fh:
         fh.readline()
-        for lineno, line in enumerate(fh, start=2):
+        for lineno, line in enumerate(_text_lines(fh, name), start=2):
             if not line.strip():
                 continue
             fields = line.split(",")
@@ -135,6 +135,22 @@ def read_signals(path, allow_large=False):
         i_alpha, i_beta = data[:, 1].copy(), data[:, 2].copy()
     omega = data[:, 4].copy() if len(wanted) == 5 else None
     return t.copy(), i_alpha, i_beta, omega
+
+
+def _text_lines(fh, name):
+    """The lines of the open text file ``fh``; a byte that is not UTF-8 is named with its line, not raised as a
+    ``UnicodeDecodeError`` from the middle of the reading."""
+    lineno = 1
+    while True:
+        try:
+            line = fh.readline()
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"{name}: not UTF-8 text after line {lineno} (byte {exc.object[exc.start:exc.start + 1]!r}); "
+                              f"a signal file is a CSV of UTF-8 (or ASCII) text: save or export it so") from None
+        if not line:
+            return
+        lineno += 1
+        yield line
 
 
 def _read_header(path, name):
