@@ -37,6 +37,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from campaign_cases import CASES, Case  # noqa: E402
+from campaign_faults import default_sigint  # noqa: E402
 
 LATE_S = 60.0
 TRACEBACK = "Traceback (most recent call last)"
@@ -113,7 +114,7 @@ def launch(cmd, folder, timeout=300.0, sigint_on=None, sigint_delay=0.0):
     with open(out_path, "wb") as fo, open(err_path, "wb") as fe:
         t0 = time.monotonic()
         proc = subprocess.Popen(cmd, cwd=folder, env=env, stdout=fo, stderr=fe, stdin=subprocess.DEVNULL,
-                                start_new_session=True)
+                                start_new_session=True, preexec_fn=default_sigint)
         timed_out, sent = False, sigint_on is None
         seen_at = None
         while proc.poll() is None:

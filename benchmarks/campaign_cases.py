@@ -134,7 +134,7 @@ cli("I09-ctrl-c-simulate-ref", ["simulate", "{runs}/base.toml", "--no-plot", "--
     group=G, sigint_on="reference [", sigint_delay=2.0, expect_rc=130, words=("interrupted", "does not resume"),
     kept=("o/timeseries.csv", "o/summary.json"))
 cli("I10-ctrl-c-paper", ["paper", "--jobs", "2", "--solver", "reference", "--out", "o"], group=G,
-    sigint_on="paper [", sigint_delay=5.0, expect_rc=130, words=("paper does not resume",),
+    sigint_on="paper [", sigint_delay=1.0, expect_rc=130, words=("paper does not resume",),
     kept=("o/variants/*/summary.json",))
 for i, argv in enumerate([["sweep", "{runs}/locomotive_bobo.toml", "--param", "drivetrain.k2=1e7,2e7"],
                           ["stability", "{runs}/locomotive_bobo.toml"],

@@ -14,6 +14,12 @@ SWEEP = ["sweep", "{runs}/base.toml", "--solver", "exudyn-rk4", "--set", "simula
          "--param", "drivetrain.c2+drivetrain.c3=50:160:12"]
 
 
+def default_sigint():
+    """In the child before it starts: SIGINT back to its default, so that Python installs its Ctrl-C handler
+    (a campaign started in the background of a shell inherits SIGINT ignored, and so would every command)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _fill(argv, folder, runs):
     return [a.replace("{runs}", str(runs)).replace("{d}", str(folder)) for a in argv]
 
@@ -55,7 +61,8 @@ def _background(cmd, folder, env_root):
     env = dict(os.environ, PYTHONPATH=str(env_root), PYTHONUNBUFFERED="1")
     fe = open(folder / ".stderr", "wb")
     proc = subprocess.Popen([sys.executable, "-m", "models.cli", *cmd], cwd=folder, env=env,
-                            stdout=subprocess.DEVNULL, stderr=fe, stdin=subprocess.DEVNULL, start_new_session=True)
+                            stdout=subprocess.DEVNULL, stderr=fe, stdin=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=default_sigint)
     return proc, fe
 
 
@@ -177,6 +184,10 @@ def add_faults(cli, Case, CASES):
          "sweep [", 8.0, ("resume",)),
         ("C08-ctrl-c-effort", ["effort", "{runs}/foc.toml", "--speeds", "0:200:20000", "--out", "o"], "", 6.0,
          ("interrupted",)),
+        ("C10-ctrl-c-paper-figures", ["paper", "--jobs", "2", "--solver", "reference", "--out", "o"],
+         "paper: figure 4 of 7", 0.3, ("paper does not resume",)),
+        ("C11-ctrl-c-paper-report", ["paper", "--jobs", "2", "--solver", "reference", "--out", "o"],
+         "paper: the report", 0.1, ("paper does not resume",)),
         ("C09-ctrl-c-axle-load", ["paper", "--axle-load", "--out", "o"], "", 25.0, ("interrupted",)),
     ]
     for id, argv, marker, delay, words in ctrl_c:

@@ -138,9 +138,9 @@ def _files(cli, BASE, LOCO):
     cli("F22-vehicle-arrangement-number", sim,
         files={"c.toml": LOCO.replace("arrangement = \"Bo'Bo'\"", "arrangement = 4")},
         words=("locomotive.arrangement", "4"))
-    cli("F23-vehicle-axle-not-table", sim, files={"c.toml": "axle = 5\n" + LOCO.split("[[axle]]")[0]},
+    cli("F23-vehicle-axle-not-table", sim, files={"c.toml": "axle = 5\n" + LOCO.rsplit("[[axle]]", 1)[0]},
         words=("axle", "5"))
-    cli("F24-include-missing", sim, files={"c.toml": "include = \"nope.toml\"\n" + LOCO},
+    cli("F24-include-missing", sim, files={"c.toml": "extends = \"nope.toml\"\n" + LOCO},
         words=("nope.toml",), expect="refuse")
 
 
@@ -162,7 +162,7 @@ def _sweep_stability(cli, SHORT):
     cli("W12-jobs-word", sw + ["--param", "drivetrain.k2=1e7", "--jobs", "two"], words=("--jobs", "two"))
     cli("W13-solver-as-param", sw + ["--param", "simulation.solver=reference,bogus"], words=("bogus",))
     cli("W14-range-huge-n", sw + ["--param", "drivetrain.k2=1e7:2e7:1000000000"], words=("1000000000",))
-    cli("W15-param-no-equals", sw + ["--param", "k2"], words=("k2", "NAME=VALUES"), expect="refuse")
+    cli("W15-param-no-equals", sw + ["--param", "k2"], words=("'k2'", "NAME=v1"), expect="refuse")
     cli("W16-valid-joined", sw + ["--param", "drivetrain.k2+drivetrain.k3=1e7,2e7"], expect="run")
     cli("W17-no-param", sw, expect="any", words=("--param",))
     cli("W18-twist0-swept", sw + ["--param", "initial.twist0=1,2"], words=("initial.twist0", "0.1"))
@@ -176,12 +176,12 @@ def _sweep_stability(cli, SHORT):
     cli("T03-map-section-unknown", st + ["--map", "bogus.c2=0:1:3"], words=("bogus",))
     cli("T04-map-same-twice", st + ["--map", "drivetrain.c2=0:1:3", "--map", "drivetrain.c2=0:1:3"],
         words=("same parameter",))
-    cli("T05-map-three", st + ["--map", "drivetrain.c2=0:1:3"] * 3, words=("three", "at most two"),
+    cli("T05-map-three", st + ["--map", "drivetrain.c2=0:1:3"] * 3, words=("3 times", "at most two"),
         expect="refuse")
     cli("T06-map-twist0", st + ["--map", "initial.twist0=0:1e-4:3"], words=("initial.twist0",))
     cli("T07-map-no-equals", st + ["--map", "drivetrain.c2"], words=("drivetrain.c2", "PARAM=start:stop:n"))
     cli("T08-map-words", st + ["--map", "drivetrain.c2=a:b:c"], words=("a:b:c",))
-    cli("T09-map-negative-k2", st + ["--map", "drivetrain.k2=-1e7:1e7:3"], words=("drivetrain.k2", "-1e+07"))
+    cli("T09-map-negative-k2", st + ["--map", "drivetrain.k2=-1e7:1e7:3"], words=("--map", "drivetrain.k2", "-1e+07"))
     cli("T10-valid", st, expect="run")
     cli("T11-map-string-key", st + ["--map", "track.adhesion=0:1:3"], words=("track.adhesion",))
     cli("T12-map-solver-key", st + ["--map", "simulation.h=1e-4:2e-4:3"], words=("simulation.h",), expect="any")
@@ -215,7 +215,7 @@ def _detect_effort_runup(cli, signals_csv):
     cli("D18-ragged-row", d, files={"s.csv": signals_csv(bad=lambda k, r: r[:2] if k == 11 else r)},
         words=("s.csv", "line 13", "fields"))
     cli("D19-valid", d, files={"s.csv": signals_csv()}, expect="run")
-    cli("D20-window-too-long", d + ["--window", "100"], files={"s.csv": signals_csv()}, words=("--window", "100"),
+    cli("D20-window-too-long", d + ["--window", "100"], files={"s.csv": signals_csv()}, words=("windows of 100 s", "at least 4"),
         expect="refuse")
     cli("D21-irregular-grid", d, files={"s.csv": signals_csv(bad=lambda k, r: [f"{k / 2000 + (k % 2) * 3e-4:.6f}"] + r[1:])},
         words=("s.csv", "grid"))
@@ -231,6 +231,9 @@ def _detect_effort_runup(cli, signals_csv):
     cli("E07-speeds-nan", e + ["--speeds", "0:nan:5"], words=("--speeds", "nan"))
     cli("E08-valid", e + ["--speeds", "0:100:5"], expect="run")
     cli("E09-speeds-1e9-kmh", e + ["--speeds", "0:1e9:3"], words=("--speeds", "km/h"))
+    cli("E11-speeds-to-720", e + ["--speeds", "0:720:9"], expect="any", words=("--speeds",))
+    cli("E12-vehicle-speeds-to-720", ["effort", "{runs}/locomotive_bobo.toml", "--speeds", "0:720:9", "--out", "o"],
+        expect="any", words=("--speeds",))
     cli("E10-set-bad", e + ["--set", "control.T_max=abc"], words=("control.T_max", "abc"))
     u = ["runup", "{runs}/traxx_runup_1000t.toml", "--out", "o"]
     cli("U01-drive-config", ["runup", "{runs}/base.toml", "--out", "o"], words=("base.toml", "vehicle"))
@@ -241,9 +244,11 @@ def _detect_effort_runup(cli, signals_csv):
     cli("U06-missing-config", ["runup", "nope.toml", "--out", "o"], words=("nope.toml",))
     cli("U07-speed-word", u + ["--speed", "fast"], words=("--speed", "fast"))
     cli("U08-set-bad", u + ["--set", "simulation.t_end=abc"], words=("simulation.t_end", "abc"))
+    cli("U12-non-utf8-config", ["runup", "c.toml", "--out", "o"], files={"c.toml": b"[locomotive]\narrangement = \"\xe9\"\n"},
+        words=("c.toml", "UTF-8"))
     cli("U09-speed-above-v_ref", u + ["--speed", "150"], words=("--speed", "150", "v_ref"), timeout=180)
     cli("U10-t_end-too-short", u + ["--set", "simulation.t_end=50"], words=("simulation.t_end", "50"), timeout=180)
-    cli("U11-speed-beyond-F=R", u + ["--speed", "400", "--set", "control.v_ref=1000"], words=("400",),
+    cli("U11-speed-beyond-F=R", u + ["--speed", "400", "--set", "control.v_ref=1000"], words=("control.v_ref", "1000"),
         expect="refuse", timeout=180)
 
 
@@ -254,7 +259,7 @@ def _studies(cli):
         words=("--matrix", "--axle-load"), timeout=120)
     cli("P03-s0-words", ["paper", "--axle-load", "--s0", "a,b", "--out", "o"], words=("--s0", "a,b"))
     cli("P04-s0-negative", ["paper", "--axle-load", "--s0", "-0.1", "--out", "o"], words=("-0.1",), timeout=120)
-    cli("P05-k2-zero", ["paper", "--axle-load", "--k2", "0", "--out", "o"], words=("--k2", "0"), timeout=120)
+    cli("P05-k2-zero", ["paper", "--axle-load", "--k2", "0", "--out", "o"], words=("k2 = 0", "> 0"), timeout=120)
     cli("P06-config-missing", ["paper", "--config", "nope.toml", "--out", "o"], words=("nope.toml",))
     cli("P07-jobs-zero", ["paper", "--jobs", "0", "--out", "o"], words=("--jobs", "0"))
     cli("P08-set-bad", ["paper", "--set", "drivetrain.k2=abc", "--out", "o"], words=("drivetrain.k2", "abc"))
@@ -263,15 +268,17 @@ def _studies(cli):
     cli("P10-write-onto-config", ["calibrate", "--config", "c.toml", "--write", "c.toml", "--out", "o", "--force"],
         files={"c.toml": "[simulation]\nt_end = 1.0\n"}, keep=("c.toml",), words=("c.toml",))
     cli("P11-solver-unknown", ["paper", "--solver", "bogus", "--out", "o"], words=("bogus", "choose from"))
-    cli("P12-calibrate-h-unstable", ["calibrate", "--set", "simulation.h=1e-2", "--out", "o"],
-        words=("simulation.h", "0.01"))
+    cli("P12-calibrate-h-unstable", ["calibrate", "--set", "simulation.h=5e-3", "--set", "simulation.output_dt=5e-3",
+                                     "--out", "o"], words=("simulation.h", "0.005"))
+    cli("P19-write-folder-force", ["calibrate", "--write", "d", "--out", "o", "--force"], files={"d/x": "1"},
+        words=("--write", "'d'", "folder"), timeout=120)
     cli("P13-paper-vehicle", ["paper", "--config", "{runs}/locomotive_bobo.toml", "--out", "o"],
         words=("[locomotive] is a section of a vehicle config",))
     cli("P14-calibrate-vehicle", ["calibrate", "--config", "{runs}/locomotive_bobo.toml", "--out", "o"],
         words=("[locomotive] is a section of a vehicle config",))
     cli("P15-k2-trailing-comma", ["paper", "--axle-load", "--k2", "1e7,", "--out", "o"], words=("--k2", "1e7,"))
-    cli("P16-matrix-h-unstable", ["paper", "--matrix", "--set", "simulation.h=1e-2", "--out", "o"],
-        words=("simulation.h", "0.01"))
+    cli("P16-matrix-h-unstable", ["paper", "--matrix", "--set", "simulation.h=5e-3", "--set",
+                                  "simulation.output_dt=5e-3", "--out", "o"], words=("simulation.h", "0.005"))
     cli("P17-paper-over-result", ["paper", "--out", "o"], files={"o/report.md": "earlier\n"}, keep=("o/report.md",),
         words=("--force",))
     cli("P18-write-readonly-parent", ["calibrate", "--write", "nodir/x.toml", "--out", "o"],

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -188,6 +189,9 @@ def cmd_calibrate(args) -> int:
     from .checks import check_run
     check_run(params)  # the base's refusals and warnings before the search
     if args.write:
+        if Path(args.write).is_dir():
+            raise ConfigError(f"--write {args.write!r} is a folder: give the file to write the calibrated config to, "
+                              f"e.g. --write {str(Path(args.write) / 'calibrated.toml')!r}")
         check_writable(Path(args.write).parent, "--write")
         if args.config and Path(args.write).exists() and os.path.samefile(args.write, args.config):
             raise ConfigError(f"--write {args.write!r} is the input config --config {args.config!r}: it would be "
@@ -301,6 +305,9 @@ def cmd_detect(args) -> int:
 
     from .parameters import check_input_file
     check_input_file(args.signals, "signal file")
+    if args.window is not None and not (math.isfinite(args.window) and args.window > 0):
+        raise ConfigError(f"--window {args.window:g}: the analysis window must be a positive number of seconds "
+                          f"(default 0.25; it must hold 2 periods of the band's lower edge)")
     out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.signals, args.config])
     band, extra = (20.0, 400.0), {}
@@ -351,6 +358,10 @@ def cmd_effort(args) -> int:
     if min(speeds_kmh) < 0.0:
         raise ConfigError(f"--speeds {args.speeds!r}: {min(speeds_kmh):g} km/h is negative; the curve is for "
                           f"forward running, speeds >= 0")
+    from .parameters import V_MAX
+    if max(speeds_kmh) > 3.6 * V_MAX:
+        raise ConfigError(f"--speeds {args.speeds!r}: {max(speeds_kmh):g} km/h is faster than any railway vehicle; "
+                          f"allowed: 0 to {3.6 * V_MAX:g} km/h (track.V <= {V_MAX:g} m/s)")
     params = load_drive_or_vehicle(args.config, list(args.set or []))
     out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
@@ -576,10 +587,51 @@ def _warn_repeated_sets(args) -> None:
               f"the solver: --solver {args.solver} is used", file=sys.stderr)
 
 
+def _ctrl_c_in_a_finalizer(default):
+    """A ``sys.unraisablehook``: a Ctrl-C that lands in a finalizer (a weakref callback, a ``__del__``) is
+    swallowed by Python, which prints "Exception ignored in ..." with a traceback and goes on, so the command
+    would run to its end as if no Ctrl-C had come. Raise the signal again instead: the command stops at its
+    next instruction, as after any Ctrl-C. Every other unraisable exception goes to ``default``."""
+    import signal
+
+    def hook(info):
+        if isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt:
+            signal.raise_signal(signal.SIGINT)
+            return
+        default(info)
+    return hook
+
+
+#: Options whose value may start with "-" (a negative number or range): argparse would take "-10:100:5" for an
+#: option, so ``--speeds -10:100:5`` is joined into ``--speeds=-10:100:5`` and refused by the command's own check.
+VALUE_OPTIONS = ("--speeds", "--speed", "--s0", "--k2", "--band", "--window", "--map", "--param", "--set")
+
+
+def _join_dash_values(argv):
+    out, k = [], 0
+    while k < len(argv):
+        if argv[k] in VALUE_OPTIONS and k + 1 < len(argv) and re.match(r"-[\d.]", argv[k + 1]):
+            out.append(f"{argv[k]}={argv[k + 1]}")
+            k += 2
+            continue
+        out.append(argv[k])
+        k += 1
+    return out
+
+
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_dash_values(list(sys.argv[1:] if argv is None else argv)))
     _warn_repeated_sets(args)
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = _ctrl_c_in_a_finalizer(previous_hook)
+    try:
+        return _run_command(args)
+    finally:
+        sys.unraisablehook = previous_hook
+
+
+def _run_command(args) -> int:
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():
@@ -595,6 +647,11 @@ def main(argv=None) -> int:
     except NoOperatingPoint as exc:
         print(f"wheelset-drive: error: no operating point: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a file or folder the checks before the run could not foresee (a disk full, a race)
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"wheelset-drive: error: cannot read or write{where}: {exc.strerror or exc}; the files written "
+              f"before it are kept", file=sys.stderr)
+        return 1
     except (OverflowError, FloatingPointError, ZeroDivisionError) as exc:
         print(f"wheelset-drive: error: a numeric overflow ({type(exc).__name__}: {exc}): the parameters are far "
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
@@ -614,7 +671,7 @@ INTERRUPTED = {
     "sweep": "each finished variant is saved under the output folder's variants/ and in sweep.csv; rerun the "
              "same command to resume (only the missing variants run)",
     "paper": "each finished variant is saved under the output folder's variants/; the tables, figures and "
-             "report are not written, and paper does not resume: rerun it with --force",
+             "report are not written or not all, and paper does not resume: rerun it with --force",
     "paper --matrix": "each model variant's finished paper variants are saved under its folder's variants/; the "
                       "matrix is not written, and it does not resume: rerun it with --force",
     None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "

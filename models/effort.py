@@ -45,7 +45,7 @@ import numpy as np
 from electric.current_control import sampled_max_torque_point
 from electric.field_weakening import envelope_point, fixed_flux_torque
 
-from .parameters import ConfigError
+from .parameters import V_MAX, ConfigError
 from .steady_state import SyncFrameModel, bisect
 
 #: creeps scanned for the adhesion peak (log-spaced; refined by golden section around the best)
@@ -115,6 +115,9 @@ def check_speeds(speeds) -> np.ndarray:
     if bad.size:
         raise ConfigError(f"speeds: {float(bad[0])!r} m/s is not allowed; vehicle speeds must be finite and >= 0 "
                           f"(the curve is for forward running)")
+    if v.max() > V_MAX:
+        raise ConfigError(f"speeds: {float(v.max()):g} m/s ({3.6 * float(v.max()):g} km/h) is faster than any railway "
+                          f"vehicle; allowed: 0 <= v <= {V_MAX:g} m/s ({3.6 * V_MAX:g} km/h), as track.V")
     return v
 
 

@@ -381,8 +381,11 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
     if loco is None:
         loco = data.pop("vehicle", None)
     if not isinstance(loco, dict) or "arrangement" not in loco:
+        import difflib
+        near = difflib.get_close_matches("locomotive", [k for k in data if isinstance(k, str)], n=1, cutoff=0.6)
         raise ConfigError("a vehicle config needs a [locomotive] section with an arrangement, e.g. "
-                          "arrangement = \"Bo'Bo'\"")
+                          "arrangement = \"Bo'Bo'\"" + (f"; it has [{near[0]}]: did you mean [locomotive]?" if near
+                                                       and near[0] != "locomotive" else ""))
     loco = dict(loco)
     trailing = data.pop("trailing", {})
     if not isinstance(trailing, dict):
@@ -491,6 +494,9 @@ def read_vehicle_toml(path, _seen=()) -> dict:
         data = tomllib.loads(read_input_file(path).decode("utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {str(path)!r} is not UTF-8 (byte {exc.object[exc.start:exc.start + 1]!r} at "
+                          f"offset {exc.start}); TOML must be UTF-8, save it with that encoding") from None
     base = data.pop("extends", None)
     if base is None:
         return data
@@ -517,7 +523,11 @@ def load_vehicle_config(path, overrides=()) -> VehicleParameters:
     """The vehicle config at ``path`` (``[locomotive]`` + ``[[axle]]``, or ``extends`` of one), with ``--set``
     style ``overrides``."""
     _check_path(path, "load_vehicle_config")
-    return vehicle_from_dict(read_vehicle_toml(path), overrides)
+    data = read_vehicle_toml(path)
+    if not is_vehicle_config(data):
+        raise ConfigError(f"{str(path)!r} is a drive's config (no [locomotive] section, no [[axle]] tables): a vehicle "
+                          f"config is needed here (e.g. runs/locomotive_bobo.toml); a drive runs with simulate")
+    return vehicle_from_dict(data, overrides)
 
 
 def _check_path(path, where):

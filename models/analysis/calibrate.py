@@ -181,6 +181,7 @@ def write_calibrated(base, best: Candidate, paths):
               f"{100 * best.residual:.1f} %.\n# Point: {best.name}, t_k = {best.t_k:g} s.\n")
     text = header + calibrated_config(base, best).to_toml()
     for path in paths:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)  # --write into a new folder (checked writable before)
         Path(path).write_text(text, encoding="utf-8")
 
 

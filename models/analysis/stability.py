@@ -337,7 +337,10 @@ def parse_map(spec: str, params=None, allow_large=False):
     values = np.array(parse_range(rhs, f"--map {spec!r}", min_n=2))
     if params is not None:
         for v in values:
-            _apply(params, keys, v)
+            try:
+                _apply(params, keys, v)
+            except ConfigError as exc:
+                raise ConfigError(f"--map {spec!r}, the point {v:g}: {exc}") from None
     return keys, values
 
 

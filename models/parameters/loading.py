@@ -30,7 +30,7 @@ def loads_config(text: str, overrides=(), source="config") -> DriveParameters:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+        raise ConfigError(f"{source}: not valid TOML: {exc}{_toml_line(text, exc)}") from None
     layers = {}
     for item in overrides:
         section, key, value = parse_override(item)
@@ -40,6 +40,20 @@ def loads_config(text: str, overrides=(), source="config") -> DriveParameters:
     for section, layer in layers.items():  # --set over the file, as one layer (the speed's rule: tables.layered)
         data[section] = layered(section, data.get(section, {}), layer)
     return from_dict(data)
+
+
+def _toml_line(text, exc) -> str:
+    """The line a TOML error points at ("(at line 3, column 7)"), quoted, and what a repeated key means."""
+    import re
+    found = re.search(r"at line (\d+)", str(exc))
+    lines = text.splitlines()
+    if not found or not 1 <= int(found.group(1)) <= len(lines):
+        return ""
+    line = lines[int(found.group(1)) - 1].strip()
+    shown = f": line {found.group(1)} reads {line[:80]!r}"
+    if str(exc).startswith("Cannot overwrite a value") or str(exc).startswith("Cannot declare"):
+        shown += " (a key or table given twice: give each once)"
+    return shown
 
 
 def _check_overrides(overrides, where):

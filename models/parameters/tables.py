@@ -99,6 +99,19 @@ def _motor_from_nameplate(plate_table, motor_table):
 VEHICLE_ONLY_SECTIONS = ("locomotive", "axle", "trailing")  # models/vehicle.py reads these
 
 
+def _key_outside_sections(name, value):
+    """The message for a plain ``key = value`` above every ``[section]`` header: the section(s) that have
+    the key, else the nearest key of any section."""
+    homes = [s for s, cls in SECTIONS.items() if name in section_keys(cls)]
+    if homes:
+        hint = " or ".join(f"[{s}]" for s in homes)
+        return f"{name} = {value!r:.60} stands outside any section; it belongs under {hint} ({homes[0]}.{name})"
+    every = sorted({k for cls in SECTIONS.values() for k in section_keys(cls)})
+    near = difflib.get_close_matches(name, every, n=1, cutoff=0.5)
+    return (f"{name} = {value!r:.60} stands outside any section and is no key of any; "
+            + (f"did you mean {near[0]!r}? " if near else "") + f"sections: {', '.join(f'[{s}]' for s in SECTIONS)}")
+
+
 def build_sections(data: dict) -> dict:
     """The checked section objects of ``{section: {key: value}}`` (the sections given only). A
     ``[nameplate]`` table gives the ``motor`` (derived) and the ``nameplate`` it came from."""
@@ -111,6 +124,8 @@ def build_sections(data: dict) -> dict:
             raise ConfigError(f"[{name}] is a section of a vehicle config (a locomotive of several drives); this "
                               f"command takes one drive's config. A vehicle config runs with `wheelset-drive simulate`, "
                               f"`effort` or `runup` (docs/vehicle.md)")
+        if name not in SECTIONS and not isinstance(values, dict):
+            raise ConfigError(_key_outside_sections(name, values))
         if name not in SECTIONS:
             raise ConfigError(unknown("section", f"[{name}]", [f"[{s}]" for s in (*SECTIONS, NAMEPLATE)]))
         if name == "motor" and NAMEPLATE in data:
