@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import ConfigError, DriveParameters
+from .parameters import SOLVERS, ConfigError, DriveParameters
 from .parameters.errors import check_flag
 from .results import DriveWarning, run_steps  # DriveWarning is declared with the results, imported from here too
 from .timeseries import COLUMNS, STATES
@@ -364,6 +364,9 @@ def check_run(params, solver=None, allow_large=False, stream_dir=None, emit=True
     (the summary then flags its twist frequency and amplitude). ``emit``: issue the warnings."""
     if not isinstance(params, DriveParameters):
         raise TypeError(f"params = {params!r:.80}: must be a DriveParameters (load_config, loads_config)")
+    if solver is not None and solver not in SOLVERS:
+        raise ConfigError(f"check_run(solver={solver!r:.60}): unknown; allowed: {', '.join(SOLVERS)}, or None "
+                          f"(simulation.solver)")
     solver = solver or params.simulation.solver
     if params.vehicle.external:
         raise ConfigError("vehicle.external = true: the vehicle is a node of your own Exudyn system "

@@ -590,13 +590,17 @@ def _warn_repeated_sets(args) -> None:
 def _ctrl_c_in_a_finalizer(default):
     """A ``sys.unraisablehook``: a Ctrl-C that lands in a finalizer (a weakref callback, a ``__del__``) is
     swallowed by Python, which prints "Exception ignored in ..." with a traceback and goes on, so the command
-    would run to its end as if no Ctrl-C had come. Raise the signal again instead: the command stops at its
-    next instruction, as after any Ctrl-C. Every other unraisable exception goes to ``default``."""
+    would run to its end as if no Ctrl-C had come. Raise the signal again instead, 50 ms later from a timer
+    thread (raised here, it would land in this hook, and be swallowed again): the command stops there, as
+    after any Ctrl-C. Every other unraisable exception goes to ``default``."""
     import signal
+    import threading
 
     def hook(info):
         if isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt:
-            signal.raise_signal(signal.SIGINT)
+            again = threading.Timer(0.05, signal.raise_signal, (signal.SIGINT,))
+            again.daemon = True
+            again.start()
             return
         default(info)
     return hook

@@ -122,3 +122,140 @@ def test_add_drive_names_a_wrong_system_or_parameters(call, words):
     with pytest.raises(TypeError) as info:
         call(mbs)
     assert words in str(info.value) and isinstance(info.value, ConfigError)
+
+
+def test_a_ctrl_c_swallowed_by_a_finalizer_is_raised_again(monkeypatch, tmp_path):
+    """Python prints "Exception ignored in ..." for a KeyboardInterrupt raised in a finalizer and goes on:
+    paper ran to its end after a Ctrl-C during its stability section. The hook raises the signal again."""
+    import time
+
+    import models.cli as cli
+
+    class Finalized:
+        def __del__(self):
+            raise KeyboardInterrupt  # as a Ctrl-C arriving while a weakref callback runs
+
+    def command(args):
+        Finalized()  # dropped at once: its __del__ runs here and its exception is "ignored"
+        time.sleep(0.5)  # the raised signal is handled here
+        return 0
+
+    monkeypatch.setattr(cli, "cmd_stability", command)
+    assert main(["stability", _run("base.toml"), "--out", str(tmp_path / "o")]) == 130
+    seen = []
+    hook = cli._ctrl_c_in_a_finalizer(seen.append)
+    other = types_info(ValueError("x"))
+    hook(other)
+    assert seen == [other]  # anything else goes to Python's own hook
+
+
+def types_info(exc):
+    import types
+    return types.SimpleNamespace(exc_type=type(exc), exc_value=exc, exc_traceback=None, err_msg=None, object=None)
+
+
+def test_an_os_error_the_checks_could_not_foresee_is_a_message(monkeypatch, tmp_path, capsys):
+    import models.cli as cli
+
+    def command(args):
+        raise PermissionError(13, "Permission denied", "out/x/summary.json")
+
+    monkeypatch.setattr(cli, "cmd_stability", command)
+    assert main(["stability", _run("base.toml"), "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert "cannot read or write 'out/x/summary.json': Permission denied" in err and "Traceback" not in err
+
+
+def test_a_negative_range_after_an_option_reaches_the_command_s_check(tmp_path, capsys):
+    # argparse took "-10:100:5" for an option ("expected one argument")
+    assert main(["effort", _run("foc.toml"), "--speeds", "-10:100:5", "--out", str(tmp_path / "o")]) == 2
+    assert "-10 km/h is negative" in capsys.readouterr().err
+    from models.cli import _join_dash_values
+    assert _join_dash_values(["--speeds", "-10:100:5", "--out", "-x"]) == ["--speeds=-10:100:5", "--out", "-x"]
+
+
+def test_effort_beyond_any_railway_speed_is_refused_before_the_curve(tmp_path, capsys):
+    # 5e8 km/h reached the motor's torque limit as a ValueError traceback (u_lim < 0)
+    assert main(["effort", _run("foc.toml"), "--speeds", "0:1e9:3", "--out", str(tmp_path / "o")]) == 2
+    assert "1e+09 km/h is faster than any railway vehicle; allowed: 0 to 720 km/h" in capsys.readouterr().err
+    from models.effort import check_speeds
+    with pytest.raises(ConfigError, match=r"speeds: 300 m/s \(1080 km/h\) is faster .* 0 <= v <= 200 m/s"):
+        check_speeds([0.0, 300.0])
+    assert check_speeds([0.0, 200.0]).tolist() == [0.0, 200.0]
+
+
+def test_detect_window_is_checked_before_the_signals_are_read(tmp_path, capsys):
+    path = tmp_path / "s.csv"
+    path.write_text("not a csv at all\n")  # would be refused too, but only once read
+    assert main(["detect", str(path), "--window", "-1", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "--window -1: the analysis window must be a positive number of seconds" in err
+
+
+def test_a_byte_not_utf8_deep_in_a_signal_file_is_named_with_its_line(tmp_path, capsys):
+    from models.analysis.detect import read_signals
+    rows = "".join(f"{k / 2000:.6f},{k % 7},{k % 5}\n" for k in range(3000))  # beyond the first read's buffer
+    path = tmp_path / "s.csv"
+    path.write_bytes(b"t,i_s_alpha,i_s_beta\n" + rows.encode() + b"1.5,\xff,0\n")
+    with pytest.raises(ConfigError, match=r"s.csv, line 3002: byte b'\\xff' is not UTF-8 text"):
+        read_signals(path)
+
+
+def test_toml_errors_quote_their_line_and_a_key_outside_sections_names_its_section(tmp_path):
+    from models import loads_config
+    with pytest.raises(ConfigError, match=r"line 3 reads 'Rs = 0.4' \(a key or table given twice: give each once\)"):
+        loads_config("[motor]\nRs = 0.3\nRs = 0.4\n")
+    with pytest.raises(ConfigError, match=r"t_end = 2 stands outside any section; it belongs under \[simulation\]"):
+        loads_config("t_end = 2\n")
+    with pytest.raises(ConfigError, match=r"k22 = 1 stands outside any section and is no key of any; did you mean 'k2'"):
+        loads_config("k22 = 1\n")
+
+
+def test_vehicle_config_messages_name_the_file_and_the_nearest_section(tmp_path):
+    from models.vehicle import load_vehicle_config
+    loco = open(_run("locomotive_bobo.toml")).read()
+    bad = tmp_path / "v.toml"
+    bad.write_text(loco.replace("[locomotive]", "[locomotiv]"))
+    with pytest.raises(ConfigError, match=r"it has \[locomotiv\]: did you mean \[locomotive\]\?"):
+        load_vehicle_config(bad)
+    with pytest.raises(ConfigError, match=r"base.toml' is a drive's config \(no \[locomotive\] section"):
+        load_vehicle_config(_run("base.toml"))
+    bad.write_bytes(b"[locomotive]\narrangement = \"\xe9\"\n")
+    with pytest.raises(ConfigError, match=r"v.toml' is not UTF-8 \(byte b'\\xe9' at offset 28\)"):
+        load_vehicle_config(bad)
+
+
+def test_a_map_point_the_parameters_refuse_is_named_with_the_map(tmp_path, capsys):
+    assert main(["stability", _run("base.toml"), "--map", "drivetrain.k2=-1e7:1e7:3", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "--map 'drivetrain.k2=-1e7:1e7:3', the point -1e+07: drivetrain.k2 = -10000000.0: must be a finite" in err
+
+
+def test_calibrate_write_a_folder_is_refused_and_a_new_folder_is_made(tmp_path, capsys, monkeypatch):
+    (tmp_path / "d").mkdir()
+    assert main(["calibrate", "--write", str(tmp_path / "d"), "--force", "--out", str(tmp_path / "o")]) == 2
+    assert "is a folder: give the file to write the calibrated config to" in capsys.readouterr().err
+    import types
+
+    from models.analysis import calibrate as cal
+    monkeypatch.setattr(cal, "calibrated_config", lambda base, best: types.SimpleNamespace(to_toml=lambda: "x = 1\n"))
+    best = types.SimpleNamespace(residual=0.1, name="r=0.46", t_k=1.0)
+    target = tmp_path / "new" / "deeper" / "c.toml"  # after a 94-s search this was a FileNotFoundError traceback
+    cal.write_calibrated(None, best, [target])
+    assert target.read_text().endswith("x = 1\n")
+
+
+def test_check_run_refuses_an_unknown_solver():
+    from models.checks import check_run
+    with pytest.raises(ConfigError, match=r"check_run\(solver='bogus'\): unknown; allowed: reference, exudyn-rk4"):
+        check_run(DriveParameters(), "bogus")
+
+
+def test_linearize_names_the_value_that_is_no_drive():
+    import exudyn as exu
+
+    from models.exudyn_drive import linearize
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    with pytest.raises(ValueError, match=r"linearize\(drives='axle1'\): a str; allowed"):
+        linearize(mbs, "axle1")

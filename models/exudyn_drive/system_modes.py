@@ -138,6 +138,9 @@ def _has_ext_connector(mbs):
 def _check(mbs, drives, electrical, at):
     """The drives as a list, refused by name if one is not a drive of this assembled system."""
     drives = getattr(drives, "drives", drives)
+    if isinstance(drives, (str, bytes)) or not (isinstance(drives, DriveItems) or hasattr(drives, "__iter__")):
+        raise ValueError(f"linearize(drives={drives!r:.60}): a {type(drives).__name__}; allowed: the DriveItems of "
+                         f"add_drive, a list of them or a VehicleItems")
     drives = [drives] if isinstance(drives, DriveItems) else list(drives)
     if at not in LINEARIZE_AT:
         raise ValueError(f"linearize(at={at!r}): allowed: {', '.join(LINEARIZE_AT)}")
@@ -146,7 +149,7 @@ def _check(mbs, drives, electrical, at):
     known = set(mbs.variables.get(DRIVES_KEY, ()))
     for d in drives:
         if not isinstance(d, DriveItems):
-            raise ValueError(f"linearize: drives holds a {type(d).__name__}; allowed: the DriveItems of add_drive, "
+            raise ValueError(f"linearize: drives holds {d!r:.60}, a {type(d).__name__}; allowed: the DriveItems of add_drive, "
                              f"a list of them or a VehicleItems")
         rotor = d.nodes.get("rotor")
         if d.name not in known or rotor is None or int(rotor) >= mbs.systemData.NumberOfNodes() \

@@ -104,7 +104,7 @@ def read_signals(path, allow_large=False):
     wanted = ("t",) + currents + ((SPEED_COLUMN,) if SPEED_COLUMN in index else ())
     cols = [index[c] for c in wanted]
     rows = []
-    with open(path, encoding="utf-8") as fh:
+    with open(path, "rb") as fh:
         fh.readline()
         for lineno, line in enumerate(_text_lines(fh, name), start=2):
             if not line.strip():
@@ -138,19 +138,14 @@ def read_signals(path, allow_large=False):
 
 
 def _text_lines(fh, name):
-    """The lines of the open text file ``fh``; a byte that is not UTF-8 is named with its line, not raised as a
-    ``UnicodeDecodeError`` from the middle of the reading."""
-    lineno = 1
-    while True:
+    """The lines, decoded, of the binary file ``fh`` after its header; a byte that is not UTF-8 is named with
+    its line, not raised as a ``UnicodeDecodeError`` from the middle of the reading."""
+    for lineno, raw in enumerate(fh, start=2):
         try:
-            line = fh.readline()
+            yield raw.decode("utf-8")
         except UnicodeDecodeError as exc:
-            raise ConfigError(f"{name}: not UTF-8 text after line {lineno} (byte {exc.object[exc.start:exc.start + 1]!r}); "
-                              f"a signal file is a CSV of UTF-8 (or ASCII) text: save or export it so") from None
-        if not line:
-            return
-        lineno += 1
-        yield line
+            raise ConfigError(f"{name}, line {lineno}: byte {raw[exc.start:exc.start + 1]!r} is not UTF-8 text; a "
+                              f"signal file is a CSV of UTF-8 (or ASCII) text: save or export it so") from None
 
 
 def _read_header(path, name):
