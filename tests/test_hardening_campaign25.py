@@ -259,3 +259,22 @@ def test_linearize_names_the_value_that_is_no_drive():
     mbs = SC.AddSystem()
     with pytest.raises(ValueError, match=r"linearize\(drives='axle1'\): a str; allowed"):
         linearize(mbs, "axle1")
+
+
+def test_a_local_dask_cluster_starts_its_workers_with_sigint_ignored():
+    """A terminal's Ctrl-C reaches every process of the group: each Dask worker printed a KeyboardInterrupt
+    traceback. Its workers inherit SIGINT ignored, as the pool's do; this process keeps its handler."""
+    import signal
+
+    from models.analysis.sweep_dask import _local_cluster
+    seen = {}
+
+    class Cluster:
+        def __init__(self, **kwargs):
+            seen["handler"] = signal.getsignal(signal.SIGINT)
+            seen["kwargs"] = kwargs
+
+    before = signal.getsignal(signal.SIGINT)
+    _local_cluster(Cluster, 3)
+    assert seen["handler"] is signal.SIG_IGN and seen["kwargs"]["n_workers"] == 3
+    assert signal.getsignal(signal.SIGINT) is before

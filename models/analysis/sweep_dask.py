@@ -44,6 +44,24 @@ def dask_task(items, solver, keep_timeseries, checks, run_batch, run_variant):
     return get_worker().address, outcomes
 
 
+def _local_cluster(LocalCluster, n_workers):
+    """A local cluster of ``n_workers`` processes that ignore SIGINT, as the process pool's workers do: a
+    terminal's Ctrl-C goes to the whole process group, and each worker printed a KeyboardInterrupt traceback
+    while this process, which owns the cluster, was already ending it. The workers inherit SIGINT ignored
+    from the moment they are started (a Ctrl-C in those few seconds is not seen); a worker the cluster
+    restarts later (after a crash) has Python's default handler again."""
+    import signal
+    import threading
+    held = None
+    if threading.current_thread() is threading.main_thread():
+        held = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None)
+    finally:
+        if held is not None:
+            signal.signal(signal.SIGINT, held)
+
+
 def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks, most, connect,
              runners):
     """Run ``todo`` ((key, params) pairs) on Dask: the variants of ``groups`` (lists of (key, params) of one
@@ -62,8 +80,7 @@ def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk,
         if scheduler:
             client = connect(Client, scheduler)
         else:
-            cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+            cluster = _local_cluster(LocalCluster, dask_local)
             client = Client(cluster)
         with client:
             threads = cluster_threads(client)
