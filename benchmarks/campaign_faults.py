@@ -168,8 +168,9 @@ def add_faults(cli, Case, CASES):
                           runner=lambda case, folder, launch, how=how: faulted_sweep(case, folder, launch, how),
                           note=how))
     ctrl_c = [
-        ("C01-ctrl-c-stability-map", ["stability", "{runs}/base.toml", "--map", "drivetrain.c2=0:1000:4000",
-                                      "--allow-large", "--out", "o"], "", 12.0, ("interrupted",)),
+        ("C01-ctrl-c-stability-map", ["stability", "{runs}/base.toml", "--map", "drivetrain.c2=0:1000:200", "--map",
+                                      "drivetrain.k2=1e7:1e8:200", "--allow-large", "--out", "o"], "", 6.0,
+         ("interrupted",)),
         ("C02-ctrl-c-calibrate", ["calibrate", "--jobs", "2", "--out", "o"], "", 25.0, ("interrupted",)),
         ("C03-ctrl-c-vehicle-ref", ["simulate", "{runs}/locomotive_bobo.toml", "--solver", "reference", "--out", "o",
                                     "--set", "simulation.t_end=200", "--allow-large"], "", 25.0, ("interrupted",)),

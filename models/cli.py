@@ -4,13 +4,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import re
 import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 
+from .cli_input import ctrl_c_in_a_finalizer, join_dash_values, warn_repeated_sets
 from .output import check_inputs_outside, check_writable, default_out, prepare_out, short_hash, write_run
 from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
@@ -199,7 +199,13 @@ def cmd_calibrate(args) -> int:
         if Path(args.write).exists() and not args.force:
             raise ConfigError(f"--write {args.write!r} exists: give a new file, or --force to replace it")
     out_dir.mkdir(parents=True, exist_ok=True)
-    candidates = cal.calibrate(params, jobs=args.jobs, progress=not args.quiet)
+    try:
+        candidates = cal.calibrate(params, jobs=args.jobs, progress=not args.quiet)
+    except cal.CalibrationInterrupted as exc:  # Ctrl-C: the grid points evaluated so far
+        cal.write_results(out_dir / "calibration.csv", exc.candidates)
+        print(f"\nwheelset-drive: calibrate {exc}: they are written to {out_dir}/calibration.csv (no calibrated "
+              f"config); calibrate does not resume: rerun it with --force", file=sys.stderr)
+        return 130
     cal.write_results(out_dir / "calibration.csv", candidates)
     failed = [c for c in candidates if not c.ok]
     best = candidates[0]
@@ -567,68 +573,12 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
-def _warn_repeated_sets(args) -> None:
-    """A key given twice by ``--set`` (the last one is used), or ``--solver`` beside ``--set simulation.solver``,
-    is said before the run: one of the two values is silently dropped otherwise."""
-    from .parameters import parse_override
-    seen = {}
-    for item in getattr(args, "set", None) or ():
-        try:
-            section, key, _ = parse_override(item)
-        except ConfigError:
-            continue  # refused with its message when the config is loaded
-        name = f"{section.strip()}.{key.strip()}"
-        if name in seen and seen[name] != item:
-            print(f"wheelset-drive: warning: --set {name} given twice ({seen[name]!r}, then {item!r}): the last one "
-                  f"is used", file=sys.stderr)
-        seen[name] = item
-    if getattr(args, "solver", None) and "simulation.solver" in seen:
-        print(f"wheelset-drive: warning: --solver {args.solver} and --set {seen['simulation.solver']!r} both name "
-              f"the solver: --solver {args.solver} is used", file=sys.stderr)
-
-
-def _ctrl_c_in_a_finalizer(default):
-    """A ``sys.unraisablehook``: a Ctrl-C that lands in a finalizer (a weakref callback, a ``__del__``) is
-    swallowed by Python, which prints "Exception ignored in ..." with a traceback and goes on, so the command
-    would run to its end as if no Ctrl-C had come. Raise the signal again instead, 50 ms later from a timer
-    thread (raised here, it would land in this hook, and be swallowed again): the command stops there, as
-    after any Ctrl-C. Every other unraisable exception goes to ``default``."""
-    import signal
-    import threading
-
-    def hook(info):
-        if isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt:
-            again = threading.Timer(0.05, signal.raise_signal, (signal.SIGINT,))
-            again.daemon = True
-            again.start()
-            return
-        default(info)
-    return hook
-
-
-#: Options whose value may start with "-" (a negative number or range): argparse would take "-10:100:5" for an
-#: option, so ``--speeds -10:100:5`` is joined into ``--speeds=-10:100:5`` and refused by the command's own check.
-VALUE_OPTIONS = ("--speeds", "--speed", "--s0", "--k2", "--band", "--window", "--map", "--param", "--set")
-
-
-def _join_dash_values(argv):
-    out, k = [], 0
-    while k < len(argv):
-        if argv[k] in VALUE_OPTIONS and k + 1 < len(argv) and re.match(r"-[\d.]", argv[k + 1]):
-            out.append(f"{argv[k]}={argv[k + 1]}")
-            k += 2
-            continue
-        out.append(argv[k])
-        k += 1
-    return out
-
-
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(_join_dash_values(list(sys.argv[1:] if argv is None else argv)))
-    _warn_repeated_sets(args)
+    args = parser.parse_args(join_dash_values(list(sys.argv[1:] if argv is None else argv)))
+    warn_repeated_sets(args)
     previous_hook = sys.unraisablehook
-    sys.unraisablehook = _ctrl_c_in_a_finalizer(previous_hook)
+    sys.unraisablehook = ctrl_c_in_a_finalizer(previous_hook)
     try:
         return _run_command(args)
     finally:

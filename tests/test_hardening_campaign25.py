@@ -143,7 +143,7 @@ def test_a_ctrl_c_swallowed_by_a_finalizer_is_raised_again(monkeypatch, tmp_path
     monkeypatch.setattr(cli, "cmd_stability", command)
     assert main(["stability", _run("base.toml"), "--out", str(tmp_path / "o")]) == 130
     seen = []
-    hook = cli._ctrl_c_in_a_finalizer(seen.append)
+    hook = cli.ctrl_c_in_a_finalizer(seen.append)
     other = types_info(ValueError("x"))
     hook(other)
     assert seen == [other]  # anything else goes to Python's own hook
@@ -170,8 +170,8 @@ def test_a_negative_range_after_an_option_reaches_the_command_s_check(tmp_path, 
     # argparse took "-10:100:5" for an option ("expected one argument")
     assert main(["effort", _run("foc.toml"), "--speeds", "-10:100:5", "--out", str(tmp_path / "o")]) == 2
     assert "-10 km/h is negative" in capsys.readouterr().err
-    from models.cli import _join_dash_values
-    assert _join_dash_values(["--speeds", "-10:100:5", "--out", "-x"]) == ["--speeds=-10:100:5", "--out", "-x"]
+    from models.cli_input import join_dash_values
+    assert join_dash_values(["--speeds", "-10:100:5", "--out", "-x"]) == ["--speeds=-10:100:5", "--out", "-x"]
 
 
 def test_effort_beyond_any_railway_speed_is_refused_before_the_curve(tmp_path, capsys):
@@ -278,3 +278,27 @@ def test_a_local_dask_cluster_starts_its_workers_with_sigint_ignored():
     _local_cluster(Cluster, 3)
     assert seen["handler"] is signal.SIG_IGN and seen["kwargs"]["n_workers"] == 3
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_ctrl_c_of_calibrate_writes_the_points_so_far(monkeypatch, tmp_path, capsys):
+    """calibrate kept nothing on Ctrl-C (its grid takes minutes): the points evaluated are written, ranked."""
+    from models.analysis import calibrate as cal
+    done = []
+
+    def evaluate(task):
+        if len(done) == 3:
+            raise KeyboardInterrupt
+        _, name, values = task
+        done.append(cal.Candidate(name, values, residual=0.3 - 0.1 * len(done), phenomenon=True,
+                                  energies=[1.0] * 8))
+        return done[-1]
+
+    monkeypatch.setattr(cal, "_evaluate", evaluate)
+    total = len(list(cal.grid_points()))
+    assert main(["calibrate", "--jobs", "1", "--quiet", "--out", str(tmp_path / "o")]) == 130
+    err = capsys.readouterr().err
+    assert f"calibrate interrupted after 3 of {total} grid points: they are written to" in err
+    rows = (tmp_path / "o" / "calibration.csv").read_text().splitlines()
+    assert len(rows) == 4  # the header and the three points, best (lowest residual) first
+    assert [r.split(",")[7] for r in rows[1:]] == [repr(0.3 - 0.1 * k) for k in (2, 1, 0)]
+    assert not (tmp_path / "o" / "calibrated.toml").exists()

@@ -138,8 +138,36 @@ def grid_points():
         yield name, values
 
 
+class CalibrationInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`calibrate`: ``candidates`` holds the grid points evaluated so far, sorted as a
+    whole grid's (a ``KeyboardInterrupt``: a caller that does not know it still stops)."""
+
+    def __init__(self, candidates, total):
+        super().__init__(f"interrupted after {len(candidates)} of {total} grid points")
+        self.candidates = candidates
+
+
+def _ranked(candidates):
+    return sorted(candidates, key=lambda c: (not c.ok, not c.phenomenon,
+                                             c.residual if math.isfinite(c.residual) else math.inf))
+
+
 def calibrate(base, jobs=None, progress=True):
-    """Evaluate the whole grid; returns candidates sorted best first (phenomenon kept, lowest residual)."""
+    """Evaluate the whole grid; returns candidates sorted best first (phenomenon kept, lowest residual).
+    Ctrl-C raises :class:`CalibrationInterrupted` with the points evaluated so far."""
+    try:
+        return _calibrate(base, jobs, progress)
+    except _Stopped as stop:
+        raise CalibrationInterrupted(_ranked(stop.out), stop.total) from None
+
+
+class _Stopped(Exception):
+    def __init__(self, out, total):
+        super().__init__()
+        self.out, self.total = out, total
+
+
+def _calibrate(base, jobs, progress):
     from .study import StudyProgress, default_jobs, end_pool, worker_init
     points = list(grid_points())
     bar = StudyProgress("calibrate", len(points), enabled=progress)
@@ -147,10 +175,13 @@ def calibrate(base, jobs=None, progress=True):
     tasks = [(base, name, values) for name, values in points]
     jobs = jobs or default_jobs()
     if jobs == 1:
-        for task in tasks:
-            c = _evaluate(task)
-            out.append(c)
-            bar.step(c)
+        try:
+            for task in tasks:
+                c = _evaluate(task)
+                out.append(c)
+                bar.step(c)
+        except KeyboardInterrupt:
+            raise _Stopped(out, len(points)) from None
     else:
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=worker_init,
@@ -162,9 +193,8 @@ def calibrate(base, jobs=None, progress=True):
                     bar.step(c)
             except KeyboardInterrupt:
                 end_pool(pool)
-                raise
-    out.sort(key=lambda c: (not c.ok, not c.phenomenon, c.residual if math.isfinite(c.residual) else math.inf))
-    return out
+                raise _Stopped(out, len(points)) from None
+    return _ranked(out)
 
 
 def calibrated_config(base, best: Candidate):
