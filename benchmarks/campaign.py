@@ -187,7 +187,7 @@ def classify(case, folder, rc, out, err, seconds, timed_out, before):
     if not named:
         missing = [w for w in case.words if w.lower() not in text]
         return "unclear", f"lacks {missing}; {first}"
-    if rc != 0 and seconds > LATE_S:
+    if rc != 0 and seconds > LATE_S and case.sigint_on is None:  # a Ctrl-C case's time is the work before it
         return "late", f"refused after {seconds:.0f} s; {first}"
     return "clear", first
 

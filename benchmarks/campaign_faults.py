@@ -189,7 +189,7 @@ def add_faults(cli, Case, CASES):
          "paper: figure 4 of 7", 0.3, ("paper does not resume",)),
         ("C11-ctrl-c-paper-report", ["paper", "--jobs", "2", "--solver", "reference", "--out", "o"],
          "paper: the report", 0.1, ("paper does not resume",)),
-        ("C09-ctrl-c-axle-load", ["paper", "--axle-load", "--out", "o"], "", 25.0, ("interrupted",)),
+        ("C09-ctrl-c-axle-load", ["paper", "--axle-load", "--out", "o"], "", 1.5, ("interrupted",)),
     ]
     for id, argv, marker, delay, words in ctrl_c:
         CASES.append(Case(id=id, group=G, argv=tuple(argv), sigint_on=marker, sigint_delay=delay, expect_rc=130,

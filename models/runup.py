@@ -256,7 +256,14 @@ def run_runup(config, out=None, speed_kmh=None, solver=None, overrides=(), progr
     if c.speed_control and v > c.v_ref:
         raise ConfigError(f"--speed {3.6 * v:g} km/h: above control.v_ref = {c.v_ref:g} m/s ({3.6 * c.v_ref:.4g} km/h), "
                           f"where the speed controller holds the train; allowed: 0 < --speed <= {3.6 * c.v_ref:.4g}")
+    if progress:  # the steady effort curve at each of its speeds, for every axle: tens of seconds for a Bo'Bo'
+        print(f"runup: the hand integration to {3.6 * v:.4g} km/h (the steady tractive effort at 129 speeds, "
+              f"{vehicle.n_axles} axles) before the run", file=sys.stderr, flush=True)
+    t_hand = time.perf_counter()
     hand = hand_runup(vehicle, v)
+    if progress:
+        print(f"runup: hand integration done in {time.perf_counter() - t_hand:.1f} s: {3.6 * v:.4g} km/h after "
+              f"{hand.t[-1]:.1f} s", file=sys.stderr, flush=True)
     _check_duration(vehicle, hand, v)
     out = Path(out or f"out/{Path(config).stem}-runup")
     out.mkdir(parents=True, exist_ok=True)
