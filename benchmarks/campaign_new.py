@@ -99,6 +99,14 @@ def _simulate(cli, SHORT, EARLIER, readonly):
     cli("S59-force-and-out-config", ["simulate", "c/base.toml", *SHORT, "--out", "c", "--force"],
         files={"c/base.toml": "[simulation]\nt_end = 0.01\n"}, keep=("c/base.toml",), words=("c/base.toml",))
     cli("S60-no-config-arg", ["simulate"], words=("config", "required"))
+    cli("S61-t_end-below-h", base + ["--set", "simulation.t_end=1e-9"], words=("simulation.t_end", "1e-09"))
+    cli("S62-output_dt-above-t_end", base + ["--set", "simulation.t_end=0.01", "--set", "simulation.output_dt=0.02"],
+        words=("output_dt", "0.02", "t_end"))
+    cli("S63-out-empty", ["simulate", "{runs}/base.toml", *SHORT, "--out="], words=("--out ''", "empty"))
+    cli("S64-set-section-only", base + ["--set", "drivetrain=5"], words=("drivetrain=5", "section.key=value"))
+    cli("S65-set-unicode-key", base + ["--set", "drivetrain.k²=1e7"], words=("k²", "did you mean"))
+    cli("S66-jobs-huge", ["sweep", "{runs}/base.toml", *SHORT, "--param", "drivetrain.k2=1e7", "--jobs", "100000",
+                          "--out", "o", "--quiet"], expect="warn", words=("--jobs", "100000"))
 
 
 def _files(cli, BASE, LOCO):
@@ -140,6 +148,12 @@ def _files(cli, BASE, LOCO):
         words=("locomotive.arrangement", "4"))
     cli("F23-vehicle-axle-not-table", sim, files={"c.toml": "axle = 5\n" + LOCO.rsplit("[[axle]]", 1)[0]},
         words=("axle", "5"))
+    cli("F25-set-axle-table", ["simulate", "{runs}/locomotive_bobo.toml", "--set", "axle.index=2", "--out", "o"],
+        words=("axle.index=2", "[[axle]]"))
+    cli("F26-trailing-mass-negative", ["simulate", "{runs}/locomotive_bobo.toml", "--set", "trailing.mass=-1", "--out",
+                                       "o"], words=("trailing.mass = -1", ">= 0"))
+    cli("F27-locomotive-key-unknown", ["simulate", "{runs}/locomotive_bobo.toml", "--set", "locomotive.bogus=1",
+                                       "--out", "o"], words=("locomotive.bogus", "arrangement"))
     cli("F24-include-missing", sim, files={"c.toml": "extends = \"nope.toml\"\n" + LOCO},
         words=("nope.toml",), expect="refuse")
 

@@ -115,6 +115,9 @@ def default_out_base(args, params=None) -> Path:
 def output_folder(args, params=None, announce=True) -> Path:
     """``--out``, or the default folder (``default_out_base``; numbered -2, -3, ... where it holds a result,
     but a sweep's is its own), said at the start."""
+    if args.out is not None and not args.out.strip():
+        raise ConfigError(f"--out {args.out!r}: an empty folder name; give a folder, or leave --out out for the "
+                          f"default folder ({default_out_base(args, params)}, numbered if it holds a result)")
     if args.out:
         return Path(args.out)
     base = default_out_base(args, params)

@@ -399,6 +399,10 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
         raise ConfigError("axle overrides must be an array of tables: [[axle]] with index = 1, 2, ...")
     for item in overrides:
         section, key, value = parse_override(item)
+        if section == "axle":
+            raise ConfigError(f"--set {item!r}: the [[axle]] tables are a list, not set by --set; a key for every "
+                              f"axle: --set section.key=value (e.g. track.adhesion=wet); one axle's: its [[axle]] "
+                              f"table in the file")
         target = {"locomotive": loco, "vehicle": loco, "trailing": trailing}.get(section)
         if target is not None:
             target[key] = value
@@ -411,6 +415,8 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
     if trailing and "mass" not in trailing:
         raise ConfigError(f"[trailing] {trailing!r} without mass: give trailing.mass [kg] (the train behind the "
                           f"coupler), or leave [trailing] out for a solo locomotive")
+    if trailing:
+        _check_number("trailing.mass", trailing["mass"], ">= 0 [kg]")
     if trailing and not any(k in trailing for k in TRAILING_KEYS[1:]):
         raise ConfigError(f"trailing.mass = {trailing['mass']!r} without resistance data: give trailing.resistance_a "
                           f"[N], resistance_b [N·s/m] and resistance_c [N·s²/m²] (Davis a + b·V + c·V²)")

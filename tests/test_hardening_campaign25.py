@@ -302,3 +302,18 @@ def test_ctrl_c_of_calibrate_writes_the_points_so_far(monkeypatch, tmp_path, cap
     assert len(rows) == 4  # the header and the three points, best (lowest residual) first
     assert [r.split(",")[7] for r in rows[1:]] == [repr(0.3 - 0.1 * k) for k in (2, 1, 0)]
     assert not (tmp_path / "o" / "calibrated.toml").exists()
+
+
+def test_an_empty_out_is_refused_not_taken_for_the_default(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # "--out=" wrote into the default out/base
+    assert main(["simulate", _run("base.toml"), "--set", "simulation.t_end=0.01", "--out="]) == 2
+    assert "--out '': an empty folder name; give a folder, or leave --out out" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_vehicle_overrides_name_the_axle_list_and_a_negative_trailing_mass():
+    from models.vehicle import load_vehicle_config
+    with pytest.raises(ConfigError, match=r"--set 'axle.index=2': the \[\[axle\]\] tables are a list, not set by --set"):
+        load_vehicle_config(_run("locomotive_bobo.toml"), ["axle.index=2"])  # was "[axle] is a section of a vehicle config"
+    with pytest.raises(ConfigError, match=r"trailing.mass = -1: must be a number >= 0 \[kg\]"):
+        load_vehicle_config(_run("locomotive_bobo.toml"), ["trailing.mass=-1"])  # was "without resistance data"
