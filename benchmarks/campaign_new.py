@@ -370,6 +370,12 @@ def _api(py):
         ("A51-replace-section-list", A + "DriveParameters().replace(drivetrain=[1])", ("drivetrain",)),
         ("A52-loads-dup-key", A + "loads_config('[motor]\\nRs=1\\nRs=2\\n')", ("Rs",)),
         ("A53-Track-V-negative", A + "from models.parameters import Track\nDriveParameters(track=Track(V=-5.0, s0=None))", ("track.V", "-5")),
+        ("A56-detect-t-str", SIG + "detect('t', ia, ib)", ("t = 't'", "1-D array")),
+        ("A57-detect-None", SIG + "detect(None, None, None)", ("t = None", "1-D array")),
+        ("A58-detect-zero_pad-0", SIG + "detect(t, ia, ib, zero_pad=0)", ("zero_pad", "0")),
+        ("A59-detect-hop-0", SIG + "detect(t, ia, ib, hop_fraction=0)", ("hop_fraction", "0")),
+        ("A60-detect-window-str", SIG + "detect(t, ia, ib, window_s='0.25')", ("window_s", "'0.25'")),
+        ("A61-detect-threshold-nan", SIG + "detect(t, ia, ib, threshold_dB=float('nan'))", ("threshold_dB", "nan")),
         ("A54-simulate-t_end-inf", A + "simulate(DriveParameters().replace(simulation=dict(t_end=float('inf'))))",
          ("t_end", "inf")),
     ]

@@ -235,7 +235,8 @@ def cmd_stability(args) -> int:
         raise ConfigError(f"--map given {len(args.map)} times: at most two parameters")
     axes = [st.parse_map(spec, allow_large=args.allow_large) for spec in (args.map or [])]
     if len(axes) == 2 and set(axes[0][0]) & set(axes[1][0]):
-        raise ConfigError("--map: the two axes vary the same parameter")
+        shared = ", ".join(f"{s}.{k}" for s, k in sorted(set(axes[0][0]) & set(axes[1][0])))
+        raise ConfigError(f"--map: the two axes vary the same parameter ({shared}): give each parameter to one axis")
     st.check_map_size(axes, args.allow_large)  # the size first, then every value against the parameters
     axes = [st.parse_map(spec, params, allow_large=args.allow_large) for spec in (args.map or [])]
     out_dir = output_folder(args)

@@ -317,3 +317,22 @@ def test_vehicle_overrides_name_the_axle_list_and_a_negative_trailing_mass():
         load_vehicle_config(_run("locomotive_bobo.toml"), ["axle.index=2"])  # was "[axle] is a section of a vehicle config"
     with pytest.raises(ConfigError, match=r"trailing.mass = -1: must be a number >= 0 \[kg\]"):
         load_vehicle_config(_run("locomotive_bobo.toml"), ["trailing.mass=-1"])  # was "without resistance data"
+
+
+@pytest.mark.parametrize("arg, words", [
+    ("t", r"signals: t = 't' \(a str\): must be a 1-D array of numbers"),  # was "could not convert string to float"
+    (None, r"signals: t = None \(a NoneType\): must be a 1-D array"),  # was "i_alpha holds NaN ... at sample 0"
+    ("2d", r"signals: t has shape \(64, 64\): must be a 1-D array")])
+def test_detect_names_samples_that_are_no_1d_array(arg, words):
+    import numpy as np
+
+    from models.analysis.detect import detect
+    t = np.arange(4096) / 2000.0
+    with pytest.raises(ConfigError, match=words):
+        detect(t.reshape(64, 64) if arg == "2d" else arg, np.cos(377 * t), np.sin(377 * t))
+
+
+def test_two_map_axes_over_one_parameter_name_it(tmp_path, capsys):
+    assert main(["stability", _run("base.toml"), "--map", "drivetrain.c2+drivetrain.c3=0:1000:3", "--map",
+                 "drivetrain.c3=0:1:3", "--out", str(tmp_path / "o")]) == 2
+    assert "the two axes vary the same parameter (drivetrain.c3): give each" in capsys.readouterr().err

@@ -210,12 +210,26 @@ def check_time(t, source="signals"):
     return float(step)
 
 
+def _samples(name, x, source):
+    """``x`` as a 1-D float array; a str, None, a table or a matrix refused by name (``np.asarray`` read a str
+    as a ValueError and None as one NaN)."""
+    if x is None or isinstance(x, (str, bytes, dict)):
+        raise ConfigTypeError(f"{source}: {name} = {x!r:.40} (a {type(x).__name__}): must be a 1-D array of numbers "
+                              f"(one per sample)")
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigTypeError(f"{source}: {name} = {x!r:.40}: must be a 1-D array of numbers (one per sample)") from None
+    if a.ndim != 1:
+        raise ConfigError(f"{source}: {name} has shape {a.shape}: must be a 1-D array, one value per sample")
+    return a
+
+
 def as_signals(t, i_alpha, i_beta, omega=None, source="signals"):
     """The signals as float arrays, refused (:class:`models.ConfigError`) unless each has ``t``'s shape and holds
     only finite values. Returns ``(t, i_alpha, i_beta, omega or None)``; the time grid is :func:`check_time`'s."""
-    t = np.asarray(t, dtype=float)
-    i_alpha, i_beta = np.asarray(i_alpha, dtype=float), np.asarray(i_beta, dtype=float)
-    omega = None if omega is None else np.asarray(omega, dtype=float)
+    t, i_alpha, i_beta = _samples("t", t, source), _samples("i_alpha", i_alpha, source), _samples("i_beta", i_beta, source)
+    omega = None if omega is None else _samples("omega", omega, source)
     for nm, arr in (("i_alpha", i_alpha), ("i_beta", i_beta)) + ((("omega", omega),) if omega is not None else ()):
         if arr.shape != t.shape:
             raise ConfigError(f"{source}: {nm} has {arr.size} samples, t has {t.size}")
