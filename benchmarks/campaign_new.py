@@ -376,6 +376,21 @@ def _api(py):
         ("A59-detect-hop-0", SIG + "detect(t, ia, ib, hop_fraction=0)", ("hop_fraction", "0")),
         ("A60-detect-window-str", SIG + "detect(t, ia, ib, window_s='0.25')", ("window_s", "'0.25'")),
         ("A61-detect-threshold-nan", SIG + "detect(t, ia, ib, threshold_dB=float('nan'))", ("threshold_dB", "nan")),
+        ("A62-add_drive-sensors-str", EX + "add_drive(mbs, p, sensors='no')", ("sensors='no'", "True or False")),
+        ("A63-add_vehicle-name-int", EX + "from models.vehicle import add_vehicle, load_vehicle_config\n"
+         "add_vehicle(mbs, load_vehicle_config(R('locomotive_bobo.toml')), name=5)", ("name=5", "str")),
+        ("A64-add_vehicle-mbs-None", "from models.vehicle import add_vehicle, load_vehicle_config\n"
+         "add_vehicle(None, load_vehicle_config(R('locomotive_bobo.toml')))", ("mbs=None", "MainSystem")),
+        ("A65-prestep-mbs-None", "from models.exudyn_drive import add_user_prestep\n"
+         "add_user_prestep(None, lambda m, t: True)", ("mbs=None", "MainSystem")),
+        ("A66-linearize-flag-str", EX + "from models.exudyn_drive import linearize\nd = add_drive(mbs, p)\n"
+         "mbs.Assemble()\nlinearize(mbs, d, include_creep='no')", ("include_creep='no'", "True or False")),
+        ("A67-vehicle-overrides-str", "from models.vehicle import load_vehicle_config\n"
+         "load_vehicle_config(R('locomotive_bobo.toml'), 'motor.Rs=1')", ("overrides = 'motor.Rs=1'", "list")),
+        ("A68-simulate_vehicle-progress-str", "from models.vehicle import load_vehicle_config, simulate_vehicle\n"
+         "simulate_vehicle(load_vehicle_config(R('locomotive_bobo.toml')), progress='x')", ("progress='x'", "True or False")),
+        ("A69-detect-exclude-str", SIG + "detect(t, ia, ib, exclude_supply_harmonics='no')",
+         ("exclude_supply_harmonics", "'no'")),
         ("A54-simulate-t_end-inf", A + "simulate(DriveParameters().replace(simulation=dict(t_end=float('inf'))))",
          ("t_end", "inf")),
     ]

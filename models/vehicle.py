@@ -25,6 +25,8 @@ import numpy as np
 
 from .parameters import (G_ACCEL, SOLVERS, ConfigError, ConfigTypeError, DriveParameters, Wheelset, from_dict,
                          layered, load_config, parse_override, read_input_file)
+from .parameters.errors import check_flag
+from .parameters.loading import check_overrides
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
 
@@ -529,6 +531,7 @@ def load_vehicle_config(path, overrides=()) -> VehicleParameters:
     """The vehicle config at ``path`` (``[locomotive]`` + ``[[axle]]``, or ``extends`` of one), with ``--set``
     style ``overrides``."""
     _check_path(path, "load_vehicle_config")
+    check_overrides(overrides, "load_vehicle_config")
     data = read_vehicle_toml(path)
     if not is_vehicle_config(data):
         raise ConfigError(f"{str(path)!r} is a drive's config (no [locomotive] section, no [[axle]] tables): a vehicle "
@@ -581,7 +584,11 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
     from .exudyn_drive import add_drive, add_vehicle_mass, drive_tractive_force
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"add_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters (load_vehicle_config)")
-    from .exudyn_drive.items import _drive_name
+    from .exudyn_drive.items import _drive_name, check_system
+    check_system("add_vehicle", mbs)
+    check_flag("add_vehicle", "sensors", sensors)
+    if not isinstance(name, str) or not name or "." in name:
+        raise ConfigTypeError(f"add_vehicle(name={name!r:.60}): must be a non-empty str without '.', e.g. 'vehicle'")
     for i in range(vehicle.n_axles):  # every name checked before anything is added
         _drive_name(mbs, f"axle{i + 1}")
     base = vehicle.axles[0]
@@ -680,6 +687,7 @@ def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=F
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"simulate_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters "
                           f"(load_vehicle_config)")
+    check_flag("simulate_vehicle", "progress", progress)
     if solver not in SOLVERS:
         raise ConfigError(f"solver {solver!r}: unknown; allowed: {', '.join(SOLVERS)}")
     if solver == "reference":

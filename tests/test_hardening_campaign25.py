@@ -336,3 +336,32 @@ def test_two_map_axes_over_one_parameter_name_it(tmp_path, capsys):
     assert main(["stability", _run("base.toml"), "--map", "drivetrain.c2+drivetrain.c3=0:1000:3", "--map",
                  "drivetrain.c3=0:1:3", "--out", str(tmp_path / "o")]) == 2
     assert "the two axes vary the same parameter (drivetrain.c3): give each" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("call, words", [
+    ("add_drive(SYS(), p, sensors='no')", r"add_drive\(sensors='no'\): must be True or False"),  # read as true
+    ("add_vehicle(SYS(), v, sensors='no')", r"add_vehicle\(sensors='no'\): must be True or False"),
+    ("add_vehicle(SYS(), v, name=5)", r"add_vehicle\(name=5\): must be a non-empty str"),  # "int + str" TypeError
+    ("add_vehicle(None, v)", r"add_vehicle\(mbs=None\): a NoneType; must be an exudyn MainSystem"),  # AttributeError
+    ("add_user_prestep(None, lambda m, t: True)", r"add_user_prestep\(mbs=None\): a NoneType"),  # AttributeError
+    ("linearize(None, [])", r"linearize\(mbs=None\): a NoneType"),
+    ("linearize(SYS(), [], include_creep='no')", r"linearize\(include_creep='no'\): must be True or False"),
+    ("simulate_vehicle(v, progress='x')", r"simulate_vehicle\(progress='x'\): must be True or False"),
+    ("load_vehicle_config(VEHICLE, 'motor.Rs=1')", r"load_vehicle_config: overrides = 'motor.Rs=1' \(str\): must be a "
+                                                   r"list"),  # was read letter by letter: "--set 'm'"
+    ("load_vehicle_config(VEHICLE, [5])", r"load_vehicle_config: override 5 \(int\)")])
+def test_the_api_refuses_flags_systems_and_overrides_of_the_wrong_type(call, words):
+    import exudyn as exu
+
+    from models.exudyn_drive import add_drive, add_user_prestep, linearize  # noqa: F401
+    from models.vehicle import add_vehicle, load_vehicle_config, simulate_vehicle  # noqa: F401
+    containers = []
+
+    def SYS():
+        containers.append(exu.SystemContainer())
+        return containers[-1].AddSystem()
+
+    names = dict(locals(), p=DriveParameters(), VEHICLE=_run("locomotive_bobo.toml"))
+    names["v"] = load_vehicle_config(names["VEHICLE"])
+    with pytest.raises(TypeError, match=words):
+        eval(call, globals(), names)

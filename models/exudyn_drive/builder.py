@@ -15,7 +15,8 @@ from ..initial import initial_gear, initial_state
 from .contact import CREEP_FUNCTIONS, _add_contact
 from .controller import DriveController
 from .coordinates import _check_initial_speeds, _coordinate_spec, _normal_force_spec, _wheel_specs
-from .items import DRIVES_KEY, DriveItems, _drive_name, _item_names
+from ..parameters.errors import check_flag
+from .items import DRIVES_KEY, DriveItems, _drive_name, _item_names, check_system
 from .mesh import add_gear_sensors, add_gear_wheel, add_mesh_couplings
 from .motor import MOTOR_FORMS, add_motor
 from .mount import _mount_spec, add_mount_reactions
@@ -55,6 +56,7 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
     """
     _check_forms(gear, creep_function, motor)
     _check_system_and_params(mbs, params)
+    check_flag("add_drive", "sensors", sensors)
     if params.vehicle.external and vehicle_node is None:
         raise ValueError("vehicle.external = true without add_drive(vehicle_node=): the drive's vehicle speed is to "
                          "come from your vehicle node; pass it, or set vehicle.external = false (V the constant "
@@ -94,12 +96,8 @@ def add_drive(mbs, params, gear="reduced", vehicle_node=None, motor="charges", c
 def _check_system_and_params(mbs, params):
     """Refuse, by name, a system that is not an ``exu.MainSystem`` or parameters that are not a
     ``DriveParameters`` (a path, a dict, a vehicle's parameters)."""
-    import exudyn as exu
-
     from ..parameters import ConfigTypeError, DriveParameters
-    if not isinstance(mbs, exu.MainSystem):
-        raise ConfigTypeError(f"add_drive(mbs={mbs!r:.60}): a {type(mbs).__name__}; must be an exudyn MainSystem "
-                              f"(SC = exu.SystemContainer(); mbs = SC.AddSystem())")
+    check_system("add_drive", mbs)
     if not isinstance(params, DriveParameters):
         hint = ("a vehicle's parameters: use models.vehicle.add_vehicle" if hasattr(params, "axles") else
                 "load them with load_config(path) or build DriveParameters(...)")

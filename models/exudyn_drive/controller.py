@@ -15,7 +15,7 @@ import exudyn as exu
 
 from electric.inverter import phase_references, pwm_voltage, symbolic_pwm_voltage
 
-from .items import _coordinate, _scalar
+from .items import _coordinate, _scalar, check_system
 
 OVT = exu.OutputVariableType
 esym = exu.symbolic
@@ -39,6 +39,7 @@ def add_user_prestep(mbs, function):
     coming step, Exudyn's convention; return False to stop the solve), after the drives' controllers.
     Use it instead of ``mbs.SetPreStepUserFunction`` in a system with drives: a system has one pre-step
     function, and the drives' is :func:`run_controllers`. Any number of functions, called in the order added."""
+    check_system("add_user_prestep", mbs)
     if not callable(function):
         raise ValueError(f"add_user_prestep(function={function!r}): must be a function f(mbs, t) -> bool")
     mbs.variables.setdefault(USER_PRESTEP_KEY, []).append(function)

@@ -87,6 +87,16 @@ def _item_names(mbs):
     return names
 
 
+def check_system(where, mbs):
+    """Refuse, by name, a system that is not an ``exu.MainSystem`` (``None``, an ``exu.SystemContainer``)."""
+    import exudyn as exu
+
+    from ..parameters import ConfigTypeError
+    if not isinstance(mbs, exu.MainSystem):
+        raise ConfigTypeError(f"{where}(mbs={mbs!r:.60}): a {type(mbs).__name__}; must be an exudyn MainSystem "
+                              f"(SC = exu.SystemContainer(); mbs = SC.AddSystem())")
+
+
 def _drive_name(mbs, name):
     """The drive's name: given (checked against the system's items) or the first free ``axleK``."""
     names = _item_names(mbs)

@@ -28,7 +28,8 @@ import numpy as np
 import exudyn as exu
 
 from .coordinates import _NODE_COORDINATES
-from .items import DRIVES_KEY, DriveItems
+from ..parameters.errors import check_flag
+from .items import DRIVES_KEY, DriveItems, check_system
 from .linearization import settings_for
 
 OVT = exu.OutputVariableType
@@ -97,6 +98,8 @@ def linearize(mbs, drives, include_creep=True, electrical=True, at="initial", dr
     unless ``electrical=False``). ``at``: ``"initial"`` or ``"current"`` (module doc). ``drop_free``: drop
     the coordinates with no stiffness, damping, constraint or mass coupling (e.g. the unconstrained
     rotations of a rigid car body); each gives a double zero eigenvalue otherwise."""
+    for flag, value in (("include_creep", include_creep), ("electrical", electrical), ("drop_free", drop_free)):
+        check_flag("linearize", flag, value)
     drives = _check(mbs, drives, electrical, at)
     ss = settings_for(drives)
     if _has_ext_connector(mbs):  # the drives' reduced gear or the user's own: numerical differentiation
@@ -137,6 +140,7 @@ def _has_ext_connector(mbs):
 
 def _check(mbs, drives, electrical, at):
     """The drives as a list, refused by name if one is not a drive of this assembled system."""
+    check_system("linearize", mbs)
     drives = getattr(drives, "drives", drives)
     if isinstance(drives, (str, bytes)) or not (isinstance(drives, DriveItems) or hasattr(drives, "__iter__")):
         raise ValueError(f"linearize(drives={drives!r:.60}): a {type(drives).__name__}; allowed: the DriveItems of "

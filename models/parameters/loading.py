@@ -26,7 +26,7 @@ def loads_config(text: str, overrides=(), source="config") -> DriveParameters:
     if not isinstance(text, str):
         raise ConfigTypeError(f"loads_config(text={text!r:.60}): text is a {type(text).__name__}; must be a str "
                               f"of TOML (for a file use load_config)")
-    _check_overrides(overrides, "loads_config")
+    check_overrides(overrides, "loads_config")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -56,7 +56,7 @@ def _toml_line(text, exc) -> str:
     return shown
 
 
-def _check_overrides(overrides, where):
+def check_overrides(overrides, where):
     if isinstance(overrides, (str, bytes)) or not isinstance(overrides, (list, tuple)):
         raise ConfigTypeError(f"{where}: overrides = {overrides!r} ({type(overrides).__name__}): must be a list of "
                               f"\"section.key=value\" strings, e.g. [\"drivetrain.k2=2e7\"]")
@@ -71,7 +71,7 @@ def load_config(path, overrides=()) -> DriveParameters:
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigTypeError(f"load_config(path={path!r}): path is a {type(path).__name__}; must be a str or "
                               f"pathlib.Path of a TOML file (for TOML text use loads_config)")
-    _check_overrides(overrides, "load_config")
+    check_overrides(overrides, "load_config")
     path = Path(path)
     raw = read_input_file(path)
     if raw.startswith(b"\xef\xbb\xbf"):
