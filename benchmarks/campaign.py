@@ -165,6 +165,10 @@ def classify(case, folder, rc, out, err, seconds, timed_out, before):
     for name in case.kept:
         if not list(folder.glob(name)):
             return "lost", f"nothing matches {name} after the command; {first}"
+    if case.sigint_on is not None and "nothing partial is kept" in err:
+        written = [p.name for p in folder.glob("o/*")]
+        if written:
+            return "unclear", f"says nothing partial is kept, but o/ holds {written[:4]}"
     if TRACEBACK in err or rc == 4:
         last = [ln for ln in err.splitlines() if ln.strip()][-1:] or [""]
         return "traceback", last[0].strip()

@@ -365,3 +365,17 @@ def test_the_api_refuses_flags_systems_and_overrides_of_the_wrong_type(call, wor
     names["v"] = load_vehicle_config(names["VEHICLE"])
     with pytest.raises(TypeError, match=words):
         eval(call, globals(), names)
+
+
+def test_ctrl_c_of_a_stability_map_says_what_was_written(tmp_path, monkeypatch, capsys):
+    """It said "nothing partial is kept" while operating_point.json and eigenvalues.csv were written."""
+    from models.analysis import stability as st
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(st, "stability_map", interrupted)
+    assert main(["stability", _run("base.toml"), "--map", "drivetrain.c2=0:100:3", "--out", str(tmp_path / "o")]) == 130
+    err = capsys.readouterr().err
+    assert "operating_point.json and eigenvalues.csv are written before a --map starts" in err
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["eigenvalues.csv", "operating_point.json"]
