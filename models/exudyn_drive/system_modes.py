@@ -153,7 +153,7 @@ def _check(mbs, drives, electrical, at):
     known = set(mbs.variables.get(DRIVES_KEY, ()))
     for d in drives:
         if not isinstance(d, DriveItems):
-            raise ValueError(f"linearize: drives holds {d!r:.60}, a {type(d).__name__}; allowed: the DriveItems of add_drive, "
+            raise ValueError(f"linearize: drives holds a {type(d).__name__}, {d!r:.60}; allowed: the DriveItems of add_drive, "
                              f"a list of them or a VehicleItems")
         rotor = d.nodes.get("rotor")
         if d.name not in known or rotor is None or int(rotor) >= mbs.systemData.NumberOfNodes() \
