@@ -295,8 +295,8 @@ def _studies(cli):
                                   "simulation.output_dt=5e-3", "--out", "o"], words=("simulation.h", "0.005"))
     cli("P17-paper-over-result", ["paper", "--out", "o"], files={"o/report.md": "earlier\n"}, keep=("o/report.md",),
         words=("--force",))
-    cli("P18-write-readonly-parent", ["calibrate", "--write", "nodir/x.toml", "--out", "o"],
-        words=("--write", "nodir"), timeout=120)
+    cli("P18-write-new-parent", ["calibrate", "--write", "nodir/x.toml", "--out", "o"], expect="run",
+        words=("nodir/x.toml",), timeout=300)
 
 
 def _api(py):

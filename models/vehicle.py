@@ -398,7 +398,8 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
                           f"running resistance are the [locomotive] keys car_body_mass, bogie_mass, resistance_a/b/c")
     axle_tables = data.pop("axle", [])
     if not isinstance(axle_tables, list):
-        raise ConfigError("axle overrides must be an array of tables: [[axle]] with index = 1, 2, ...")
+        raise ConfigError(f"axle = {axle_tables!r:.60}: the axle overrides must be an array of tables: [[axle]] with "
+                          f"index = 1, 2, ...")
     for item in overrides:
         section, key, value = parse_override(item)
         if section == "axle":

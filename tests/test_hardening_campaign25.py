@@ -379,3 +379,9 @@ def test_ctrl_c_of_a_stability_map_says_what_was_written(tmp_path, monkeypatch, 
     err = capsys.readouterr().err
     assert "operating_point.json and eigenvalues.csv are written before a --map starts" in err
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["eigenvalues.csv", "operating_point.json"]
+
+
+def test_axle_given_as_a_number_is_named_with_its_value():
+    from models.vehicle import vehicle_from_dict
+    with pytest.raises(ConfigError, match=r"axle = 5: the axle overrides must be an array of tables"):
+        vehicle_from_dict({"locomotive": {"arrangement": "Bo'Bo'"}, "axle": 5})
