@@ -153,8 +153,9 @@ def launch(cmd, folder, timeout=300.0, sigint_on=None, sigint_delay=0.0):
 
 
 def classify(case, folder, rc, out, err, seconds, timed_out, before):
-    first = next((ln.strip() for ln in err.splitlines() if re.match(r"\s*(wheelset-drive: )?(error|warning)|"
-                                                                   r"WRONG|usage|error", ln.strip())), "")
+    lines = [ln.strip() for ln in err.splitlines()]
+    first = next((ln for ln in lines if re.match(r"(wheelset-drive: )?error:|WRONG|usage:", ln)), "")
+    first = first or next((ln for ln in lines if re.match(r"(wheelset-drive: )?(warning:|interrupted)", ln)), "")
     first = first or (err.strip().splitlines() or out.strip().splitlines() or [""])[-1].strip()
     if timed_out:
         return "hang", f"still running after {seconds:.0f} s"

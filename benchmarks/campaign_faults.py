@@ -180,9 +180,9 @@ def add_faults(cli, Case, CASES):
         ("C05-ctrl-c-runup", ["runup", "{runs}/traxx_runup_1000t.toml", "--out", "o"], "", 25.0, ("interrupted",)),
         ("C06-ctrl-c-paper-matrix", ["paper", "--matrix", "--jobs", "2", "--solver", "reference", "--out", "o"],
          "", 30.0, ("does not resume",)),
-        ("C07-ctrl-c-sweep-pool", ["sweep", "{runs}/base.toml", "--param", "drivetrain.c2=50:500:40", "--jobs", "2",
+        ("C07-ctrl-c-sweep-pool", ["sweep", "{runs}/base.toml", "--param", "drivetrain.c2=50:500:200", "--jobs", "2",
                                    "--solver", "exudyn-rk4", "--set", "simulation.t_end=0.5", "--out", "o"],
-         "sweep [", 8.0, ("resume",)),
+         "sweep [", 2.0, ("resume",)),
         ("C08-ctrl-c-effort", ["effort", "{runs}/foc.toml", "--speeds", "0:200:20000", "--out", "o"], "", 6.0,
          ("interrupted",)),
         ("C10-ctrl-c-paper-figures", ["paper", "--jobs", "2", "--solver", "reference", "--out", "o"],
@@ -194,3 +194,6 @@ def add_faults(cli, Case, CASES):
     for id, argv, marker, delay, words in ctrl_c:
         CASES.append(Case(id=id, group=G, argv=tuple(argv), sigint_on=marker, sigint_delay=delay, expect_rc=130,
                           words=words, timeout=600))
+    CASES.append(Case(id="C12-ctrl-c-runup-run", group=G, argv=("runup", "{runs}/traxx_runup_1000t.toml", "--out", "o"),
+                      sigint_on="hand integration done", sigint_delay=10.0, expect_rc=130,
+                      words=("runup does not resume",), kept=("o/timeseries.csv", "o/summary.json"), timeout=600))
