@@ -632,6 +632,8 @@ INTERRUPTED = {
              "report are not written or not all, and paper does not resume: rerun it with --force",
     "paper --matrix": "each model variant's finished paper variants are saved under its folder's variants/; the "
                       "matrix is not written, and it does not resume: rerun it with --force",
+    "paper --axle-load": "axle_load.csv and axle_load.md, where written, hold the whole map (they are written "
+                         "after its last run), axle_load.png may be missing; it does not resume: rerun it with --force",
     "stability": "operating_point.json and eigenvalues.csv are written before a --map starts, the map is not "
                  "written, and it does not resume: rerun it with --force",
     None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "

@@ -273,11 +273,14 @@ def test_a_local_dask_cluster_starts_its_workers_with_sigint_ignored():
         def __init__(self, **kwargs):
             seen["handler"] = signal.getsignal(signal.SIGINT)
             seen["kwargs"] = kwargs
+            seen["logging"] = os.environ.get("DASK_LOGGING__DISTRIBUTED")
 
     before = signal.getsignal(signal.SIGINT)
+    had = os.environ.get("DASK_LOGGING__DISTRIBUTED")
     _local_cluster(Cluster, 3)
     assert seen["handler"] is signal.SIG_IGN and seen["kwargs"]["n_workers"] == 3
-    assert signal.getsignal(signal.SIGINT) is before
+    assert seen["logging"] == "critical"  # the workers' heartbeat tracebacks after a Ctrl-C
+    assert signal.getsignal(signal.SIGINT) is before and os.environ.get("DASK_LOGGING__DISTRIBUTED") == had
 
 
 def test_ctrl_c_of_calibrate_writes_the_points_so_far(monkeypatch, tmp_path, capsys):
@@ -385,3 +388,16 @@ def test_axle_given_as_a_number_is_named_with_its_value():
     from models.vehicle import vehicle_from_dict
     with pytest.raises(ConfigError, match=r"axle = 5: the axle overrides must be an array of tables"):
         vehicle_from_dict({"locomotive": {"arrangement": "Bo'Bo'"}, "axle": 5})
+
+
+def test_ctrl_c_of_the_axle_load_map_says_what_its_files_hold(tmp_path, monkeypatch, capsys):
+    """It said "nothing partial is kept" with axle_load.csv and .md written, when Ctrl-C came during the figure."""
+    from models.analysis import axle_load
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(axle_load, "run_axle_load", interrupted)
+    assert main(["paper", "--axle-load", "--out", str(tmp_path / "o")]) == 130
+    err = capsys.readouterr().err
+    assert "axle_load.csv and axle_load.md, where written, hold the whole map" in err and "nothing partial" not in err

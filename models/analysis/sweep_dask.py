@@ -49,17 +49,34 @@ def _local_cluster(LocalCluster, n_workers):
     terminal's Ctrl-C goes to the whole process group, and each worker printed a KeyboardInterrupt traceback
     while this process, which owns the cluster, was already ending it. The workers inherit SIGINT ignored
     from the moment they are started (a Ctrl-C in those few seconds is not seen); a worker the cluster
-    restarts later (after a crash) has Python's default handler again."""
+    restarts later (after a crash) has Python's default handler again.
+
+    The workers also log at level critical only (Dask's configuration from the environment,
+    ``DASK_LOGGING__DISTRIBUTED``, read as they start): after a Ctrl-C, each logged "Failed to communicate
+    with scheduler during heartbeat" with a traceback while the cluster was being closed. A variant's own
+    failure reaches this process as its result (``sweep.run_variant`` never raises), and the scheduler's
+    messages, in this process, are kept."""
+    import os
     import signal
     import threading
     held = None
     if threading.current_thread() is threading.main_thread():
         held = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    logging = os.environ.get(WORKER_LOGGING)
+    os.environ[WORKER_LOGGING] = "critical"
     try:
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None)
     finally:
         if held is not None:
             signal.signal(signal.SIGINT, held)
+        if logging is None:
+            os.environ.pop(WORKER_LOGGING, None)
+        else:
+            os.environ[WORKER_LOGGING] = logging
+
+
+#: The environment variable of Dask's ``logging.distributed`` setting, which the local workers read as they start.
+WORKER_LOGGING = "DASK_LOGGING__DISTRIBUTED"
 
 
 def run_dask(todo, solver, keep_timeseries, scheduler, dask_local, finish_chunk, groups, checks, most, connect,
