@@ -194,6 +194,11 @@ def add_faults(cli, Case, CASES):
     for id, argv, marker, delay, words in ctrl_c:
         CASES.append(Case(id=id, group=G, argv=tuple(argv), sigint_on=marker, sigint_delay=delay, expect_rc=130,
                           words=words, timeout=600))
-    CASES.append(Case(id="C12-ctrl-c-runup-run", group=G, argv=("runup", "{runs}/traxx_runup_1000t.toml", "--out", "o"),
+    CASES.append(Case(id="C13-ctrl-c-runup-reference", group=G, argv=("runup", "{runs}/traxx_runup_1000t.toml", "--out",
+                                                                     "o"), sigint_on="hand integration done",
+                      sigint_delay=10.0, expect_rc=130, words=("nothing partial is kept",), timeout=600,
+                      note="a vehicle on the reference solver is one kernel call: nothing partial to keep"))
+    CASES.append(Case(id="C12-ctrl-c-runup-run", group=G, argv=("runup", "{runs}/traxx_runup_1000t.toml", "--solver",
+                                                               "exudyn-rk4", "--out", "o"),
                       sigint_on="hand integration done", sigint_delay=10.0, expect_rc=130,
                       words=("runup does not resume",), kept=("o/timeseries.csv", "o/summary.json"), timeout=600))
