@@ -155,7 +155,7 @@ def launch(cmd, folder, timeout=300.0, sigint_on=None, sigint_delay=0.0):
 def classify(case, folder, rc, out, err, seconds, timed_out, before):
     lines = [ln.strip() for ln in err.splitlines()]
     first = next((ln for ln in lines if re.match(r"(wheelset-drive: )?error:|WRONG|usage:", ln)), "")
-    first = first or next((ln for ln in lines if re.match(r"(wheelset-drive: )?(warning:|interrupted)", ln)), "")
+    first = first or next((ln for ln in lines if re.match(r"(wheelset-drive: )?(warning:|.*interrupted)", ln)), "")
     first = first or (err.strip().splitlines() or out.strip().splitlines() or [""])[-1].strip()
     if timed_out:
         return "hang", f"still running after {seconds:.0f} s"
