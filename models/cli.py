@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .cli_input import ctrl_c_in_a_finalizer, join_dash_values, warn_repeated_sets
 from .output import check_inputs_outside, check_writable, default_out, prepare_out, short_hash, write_run
 from .parameters import SOLVERS, ConfigError, load_config, loads_config
 from .steady_state import NoOperatingPoint
@@ -114,6 +115,9 @@ def default_out_base(args, params=None) -> Path:
 def output_folder(args, params=None, announce=True) -> Path:
     """``--out``, or the default folder (``default_out_base``; numbered -2, -3, ... where it holds a result,
     but a sweep's is its own), said at the start."""
+    if args.out is not None and not args.out.strip():
+        raise ConfigError(f"--out {args.out!r}: an empty folder name; give a folder, or leave --out out for the "
+                          f"default folder ({default_out_base(args, params)}, numbered if it holds a result)")
     if args.out:
         return Path(args.out)
     base = default_out_base(args, params)
@@ -127,6 +131,12 @@ def output_folder(args, params=None, announce=True) -> Path:
 def cmd_paper(args) -> int:
     from .analysis.paper import run_paper
 
+    if args.matrix and args.axle_load:
+        raise ConfigError("--matrix and --axle-load are two studies: give one (each writes its own folder)")
+    for flag, value in (("--s0", args.s0), ("--k2", args.k2)):
+        if value is not None and not args.axle_load:
+            raise ConfigError(f"{flag} {','.join(f'{v:g}' for v in value)}: only with --axle-load (the grid of "
+                              f"the axle-load map); the paper's study takes s0 and k2 from the config")
     overrides = list(args.set or [])
     params = load_config(args.config, overrides) if args.config else loads_config("", overrides)
     solver = args.solver or "exudyn-rk4"
@@ -182,6 +192,9 @@ def cmd_calibrate(args) -> int:
     from .checks import check_run
     check_run(params)  # the base's refusals and warnings before the search
     if args.write:
+        if Path(args.write).is_dir():
+            raise ConfigError(f"--write {args.write!r} is a folder: give the file to write the calibrated config to, "
+                              f"e.g. --write {str(Path(args.write) / 'calibrated.toml')!r}")
         check_writable(Path(args.write).parent, "--write")
         if args.config and Path(args.write).exists() and os.path.samefile(args.write, args.config):
             raise ConfigError(f"--write {args.write!r} is the input config --config {args.config!r}: it would be "
@@ -189,7 +202,13 @@ def cmd_calibrate(args) -> int:
         if Path(args.write).exists() and not args.force:
             raise ConfigError(f"--write {args.write!r} exists: give a new file, or --force to replace it")
     out_dir.mkdir(parents=True, exist_ok=True)
-    candidates = cal.calibrate(params, jobs=args.jobs, progress=not args.quiet)
+    try:
+        candidates = cal.calibrate(params, jobs=args.jobs, progress=not args.quiet)
+    except cal.CalibrationInterrupted as exc:  # Ctrl-C: the grid points evaluated so far
+        cal.write_results(out_dir / "calibration.csv", exc.candidates)
+        print(f"\nwheelset-drive: calibrate {exc}: they are written to {out_dir}/calibration.csv (no calibrated "
+              f"config); calibrate does not resume: rerun it with --force", file=sys.stderr)
+        return 130
     cal.write_results(out_dir / "calibration.csv", candidates)
     failed = [c for c in candidates if not c.ok]
     best = candidates[0]
@@ -216,7 +235,8 @@ def cmd_stability(args) -> int:
         raise ConfigError(f"--map given {len(args.map)} times: at most two parameters")
     axes = [st.parse_map(spec, allow_large=args.allow_large) for spec in (args.map or [])]
     if len(axes) == 2 and set(axes[0][0]) & set(axes[1][0]):
-        raise ConfigError("--map: the two axes vary the same parameter")
+        shared = ", ".join(f"{s}.{k}" for s, k in sorted(set(axes[0][0]) & set(axes[1][0])))
+        raise ConfigError(f"--map: the two axes vary the same parameter ({shared}): give each parameter to one axis")
     st.check_map_size(axes, args.allow_large)  # the size first, then every value against the parameters
     axes = [st.parse_map(spec, params, allow_large=args.allow_large) for spec in (args.map or [])]
     out_dir = output_folder(args)
@@ -295,6 +315,9 @@ def cmd_detect(args) -> int:
 
     from .parameters import check_input_file
     check_input_file(args.signals, "signal file")
+    if args.window is not None and not (math.isfinite(args.window) and args.window > 0):
+        raise ConfigError(f"--window {args.window:g}: the analysis window must be a positive number of seconds "
+                          f"(default 0.25; it must hold 2 periods of the band's lower edge)")
     out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.signals, args.config])
     band, extra = (20.0, 400.0), {}
@@ -345,6 +368,10 @@ def cmd_effort(args) -> int:
     if min(speeds_kmh) < 0.0:
         raise ConfigError(f"--speeds {args.speeds!r}: {min(speeds_kmh):g} km/h is negative; the curve is for "
                           f"forward running, speeds >= 0")
+    from .parameters import V_MAX
+    if max(speeds_kmh) > 3.6 * V_MAX:
+        raise ConfigError(f"--speeds {args.speeds!r}: {max(speeds_kmh):g} km/h is faster than any railway vehicle; "
+                          f"allowed: 0 to {3.6 * V_MAX:g} km/h (track.V <= {V_MAX:g} m/s)")
     params = load_drive_or_vehicle(args.config, list(args.set or []))
     out_dir = output_folder(args)
     prepare_out(out_dir, args.force, inputs=[args.config])
@@ -552,7 +579,17 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
 
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_dash_values(list(sys.argv[1:] if argv is None else argv)))
+    warn_repeated_sets(args)
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = ctrl_c_in_a_finalizer(previous_hook)
+    try:
+        return _run_command(args)
+    finally:
+        sys.unraisablehook = previous_hook
+
+
+def _run_command(args) -> int:
     if getattr(args, "jobs", None):
         from .analysis.study import effective_jobs
         with warnings.catch_warnings():
@@ -568,11 +605,19 @@ def main(argv=None) -> int:
     except NoOperatingPoint as exc:
         print(f"wheelset-drive: error: no operating point: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a file or folder the checks before the run could not foresee (a disk full, a race)
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"wheelset-drive: error: cannot read or write{where}: {exc.strerror or exc}; the files written "
+              f"before it are kept", file=sys.stderr)
+        return 1
     except (OverflowError, FloatingPointError, ZeroDivisionError) as exc:
         print(f"wheelset-drive: error: a numeric overflow ({type(exc).__name__}: {exc}): the parameters are far "
               f"outside the physical range; see the plausible ranges in docs/parameters.md", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        if args.command == "runup" and getattr(exc, "result", None) is not None:  # it says what it wrote
+            print(f"\nwheelset-drive: {exc}", file=sys.stderr)
+            return 130
         key = args.command + (" --matrix" if getattr(args, "matrix", False) else
                               " --axle-load" if getattr(args, "axle_load", False) else "")
         print(f"\nwheelset-drive: interrupted; {INTERRUPTED.get(key, INTERRUPTED[None])}", file=sys.stderr)
@@ -584,9 +629,13 @@ INTERRUPTED = {
     "sweep": "each finished variant is saved under the output folder's variants/ and in sweep.csv; rerun the "
              "same command to resume (only the missing variants run)",
     "paper": "each finished variant is saved under the output folder's variants/; the tables, figures and "
-             "report are not written, and paper does not resume: rerun it with --force",
+             "report are not written or not all, and paper does not resume: rerun it with --force",
     "paper --matrix": "each model variant's finished paper variants are saved under its folder's variants/; the "
                       "matrix is not written, and it does not resume: rerun it with --force",
+    "paper --axle-load": "axle_load.csv and axle_load.md, where written, hold the whole map (they are written "
+                         "after its last run), axle_load.png may be missing; it does not resume: rerun it with --force",
+    "stability": "operating_point.json and eigenvalues.csv are written before a --map starts, the map is not "
+                 "written, and it does not resume: rerun it with --force",
     None: "nothing partial is kept and the command does not resume: rerun it (with --force if its output "
           "folder was created)",
 }

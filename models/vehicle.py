@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parameters import SOLVERS, ConfigError
+from .parameters import SOLVERS, ConfigError, ConfigTypeError
+from .parameters.errors import check_flag
 from .results import Progress, SimulationResult, run_steps
 from .timeseries import INDEX, TimeSeries
 from .vehicle_rods import add_bogies, add_motion_sensors, check_names, masses, motion_columns
@@ -58,7 +59,11 @@ def add_vehicle(mbs, vehicle: VehicleParameters, gear="reduced", sensors=True, n
     from .exudyn_drive import add_drive, add_vehicle_mass, drive_tractive_force
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"add_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters (load_vehicle_config)")
-    from .exudyn_drive.items import _drive_name
+    from .exudyn_drive.items import _drive_name, check_system
+    check_system("add_vehicle", mbs)
+    check_flag("add_vehicle", "sensors", sensors)
+    if not isinstance(name, str) or not name or "." in name:
+        raise ConfigTypeError(f"add_vehicle(name={name!r:.60}): must be a non-empty str without '.', e.g. 'vehicle'")
     for i in range(vehicle.n_axles):  # every name checked before anything is added
         _drive_name(mbs, f"axle{i + 1}")
     if mounts is None:
@@ -183,6 +188,7 @@ def simulate_vehicle(vehicle: VehicleParameters, solver="exudyn-rk4", progress=F
     if not isinstance(vehicle, VehicleParameters):
         raise ConfigError(f"simulate_vehicle(vehicle={vehicle!r:.60}): must be a VehicleParameters "
                           f"(load_vehicle_config)")
+    check_flag("simulate_vehicle", "progress", progress)
     if solver not in SOLVERS:
         raise ConfigError(f"solver {solver!r}: unknown; allowed: {', '.join(SOLVERS)}")
     if solver == "reference":

@@ -17,6 +17,7 @@ import numpy as np
 
 from .parameters import (G_ACCEL, ConfigError, ConfigTypeError, DriveParameters, Wheelset, from_dict, layered,
                          load_config, parse_override, read_input_file)
+from .parameters.loading import check_overrides
 from .vehicle_rods import check_rods, has_rods, masses
 
 #: Named arrangements: axles per bogie.
@@ -383,8 +384,11 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
     if loco is None:
         loco = data.pop("vehicle", None)
     if not isinstance(loco, dict) or "arrangement" not in loco:
+        import difflib
+        near = difflib.get_close_matches("locomotive", [k for k in data if isinstance(k, str)], n=1, cutoff=0.6)
         raise ConfigError("a vehicle config needs a [locomotive] section with an arrangement, e.g. "
-                          "arrangement = \"Bo'Bo'\"")
+                          "arrangement = \"Bo'Bo'\"" + (f"; it has [{near[0]}]: did you mean [locomotive]?" if near
+                                                       and near[0] != "locomotive" else ""))
     loco = dict(loco)
     trailing = data.pop("trailing", {})
     if not isinstance(trailing, dict):
@@ -395,9 +399,14 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
                           f"running resistance are the [locomotive] keys car_body_mass, bogie_mass, resistance_a/b/c")
     axle_tables = data.pop("axle", [])
     if not isinstance(axle_tables, list):
-        raise ConfigError("axle overrides must be an array of tables: [[axle]] with index = 1, 2, ...")
+        raise ConfigError(f"axle = {axle_tables!r:.60}: the axle overrides must be an array of tables: [[axle]] with "
+                          f"index = 1, 2, ...")
     for item in overrides:
         section, key, value = parse_override(item)
+        if section == "axle":
+            raise ConfigError(f"--set {item!r}: the [[axle]] tables are a list, not set by --set; a key for every "
+                              f"axle: --set section.key=value (e.g. track.adhesion=wet); one axle's: its [[axle]] "
+                              f"table in the file")
         target = {"locomotive": loco, "vehicle": loco, "trailing": trailing}.get(section)
         if target is not None:
             target[key] = value
@@ -410,6 +419,8 @@ def vehicle_from_dict(data: dict, overrides=()) -> VehicleParameters:
     if trailing and "mass" not in trailing:
         raise ConfigError(f"[trailing] {trailing!r} without mass: give trailing.mass [kg] (the train behind the "
                           f"coupler), or leave [trailing] out for a solo locomotive")
+    if trailing:
+        _check_number("trailing.mass", trailing["mass"], ">= 0 [kg]")
     if trailing and not any(k in trailing for k in TRAILING_KEYS[1:]):
         raise ConfigError(f"trailing.mass = {trailing['mass']!r} without resistance data: give trailing.resistance_a "
                           f"[N], resistance_b [N·s/m] and resistance_c [N·s²/m²] (Davis a + b·V + c·V²)")
@@ -493,6 +504,9 @@ def read_vehicle_toml(path, _seen=()) -> dict:
         data = tomllib.loads(read_input_file(path).decode("utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"config file {str(path)!r} is not UTF-8 (byte {exc.object[exc.start:exc.start + 1]!r} at "
+                          f"offset {exc.start}); TOML must be UTF-8, save it with that encoding") from None
     base = data.pop("extends", None)
     if base is None:
         return data
@@ -519,7 +533,12 @@ def load_vehicle_config(path, overrides=()) -> VehicleParameters:
     """The vehicle config at ``path`` (``[locomotive]`` + ``[[axle]]``, or ``extends`` of one), with ``--set``
     style ``overrides``."""
     _check_path(path, "load_vehicle_config")
-    return vehicle_from_dict(read_vehicle_toml(path), overrides)
+    check_overrides(overrides, "load_vehicle_config")
+    data = read_vehicle_toml(path)
+    if not is_vehicle_config(data):
+        raise ConfigError(f"{str(path)!r} is a drive's config (no [locomotive] section, no [[axle]] tables): a vehicle "
+                          f"config is needed here (e.g. runs/locomotive_bobo.toml); a drive runs with simulate")
+    return vehicle_from_dict(data, overrides)
 
 
 def _check_path(path, where):

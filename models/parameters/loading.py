@@ -26,11 +26,11 @@ def loads_config(text: str, overrides=(), source="config") -> DriveParameters:
     if not isinstance(text, str):
         raise ConfigTypeError(f"loads_config(text={text!r:.60}): text is a {type(text).__name__}; must be a str "
                               f"of TOML (for a file use load_config)")
-    _check_overrides(overrides, "loads_config")
+    check_overrides(overrides, "loads_config")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+        raise ConfigError(f"{source}: not valid TOML: {exc}{_toml_line(text, exc)}") from None
     layers = {}
     for item in overrides:
         section, key, value = parse_override(item)
@@ -42,7 +42,21 @@ def loads_config(text: str, overrides=(), source="config") -> DriveParameters:
     return from_dict(data)
 
 
-def _check_overrides(overrides, where):
+def _toml_line(text, exc) -> str:
+    """The line a TOML error points at ("(at line 3, column 7)"), quoted, and what a repeated key means."""
+    import re
+    found = re.search(r"at line (\d+)", str(exc))
+    lines = text.splitlines()
+    if not found or not 1 <= int(found.group(1)) <= len(lines):
+        return ""
+    line = lines[int(found.group(1)) - 1].strip()
+    shown = f": line {found.group(1)} reads {line[:80]!r}"
+    if str(exc).startswith("Cannot overwrite a value") or str(exc).startswith("Cannot declare"):
+        shown += " (a key or table given twice: give each once)"
+    return shown
+
+
+def check_overrides(overrides, where):
     if isinstance(overrides, (str, bytes)) or not isinstance(overrides, (list, tuple)):
         raise ConfigTypeError(f"{where}: overrides = {overrides!r} ({type(overrides).__name__}): must be a list of "
                               f"\"section.key=value\" strings, e.g. [\"drivetrain.k2=2e7\"]")
@@ -57,7 +71,7 @@ def load_config(path, overrides=()) -> DriveParameters:
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigTypeError(f"load_config(path={path!r}): path is a {type(path).__name__}; must be a str or "
                               f"pathlib.Path of a TOML file (for TOML text use loads_config)")
-    _check_overrides(overrides, "load_config")
+    check_overrides(overrides, "load_config")
     path = Path(path)
     raw = read_input_file(path)
     if raw.startswith(b"\xef\xbb\xbf"):
