@@ -401,3 +401,25 @@ def test_ctrl_c_of_the_axle_load_map_says_what_its_files_hold(tmp_path, monkeypa
     assert main(["paper", "--axle-load", "--out", str(tmp_path / "o")]) == 130
     err = capsys.readouterr().err
     assert "axle_load.csv and axle_load.md, where written, hold the whole map" in err and "nothing partial" not in err
+
+
+@pytest.mark.parametrize("setting, value, allowed", [
+    ("zero_pad", 0, "a whole number >= 1"), ("zero_pad", 2.5, "a whole number >= 1"),
+    ("hop_fraction", 0, "in (0, 1]"), ("window_s", "0.25", "> 0 [s]"), ("window_s", 0.0, "> 0 [s]"),
+    ("threshold_dB", float("nan"), "finite [dB]"), ("present_threshold", 1.5, "in [0, 1]"),
+    ("min_floor", True, "> 0"), ("guard_Hz", -1.0, ">= 0 [Hz]")])
+def test_detect_refuses_a_bad_setting_before_reading_the_record(setting, value, allowed):
+    """Campaign cases A58-A61: zero_pad=0 was a ZeroDivisionError, hop_fraction=0 a hop of one sample, a str window
+    Python's own message, a NaN threshold taken without a word. Refused naming the setting, before any work (the
+    record here is not even valid: the check comes first)."""
+    from models.analysis.detect import detect
+    with pytest.raises(ConfigError) as err:
+        detect([0.0], [0.0], [0.0], **{setting: value})
+    assert f"detect({setting}=" in str(err.value) and allowed in str(err.value)
+
+
+def test_detect_refuses_a_word_for_exclude_supply_harmonics():
+    """Campaign case A69: 'no' was read as true."""
+    from models.analysis.detect import detect
+    with pytest.raises(ConfigError, match="exclude_supply_harmonics"):
+        detect([0.0], [0.0], [0.0], exclude_supply_harmonics="no")

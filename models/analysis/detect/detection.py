@@ -51,7 +51,7 @@ from ...parameters import ConfigError, ConfigTypeError
 from .growth import (CONFIDENCE_LEVEL, CURVATURE_Z, GrowthFit, _correlation, _envelope_fit, _gls, _growth_fit,
                      _onset_frame, _onset_time, _straight_part, _t_quantile)
 from .report import ChannelResult, Confidence, Detection, Spectrogram, json_clean
-from .settings import MIN_PERIODS_PER_WINDOW, Settings, _band_pair, band_from_config, parse_band
+from .settings import MIN_PERIODS_PER_WINDOW, Settings, _band_pair, band_from_config, check_settings, parse_band
 from .signals import CHANNELS, as_signals, check_time, demodulate, supply_phase
 from .spectral import allowed_cells, detrended_frames, edge, noise_floor, stft, subtract_lines, supply_frequency, supply_lines, \
     track_line
@@ -94,6 +94,9 @@ def detect(t, i_alpha, i_beta, omega=None, band=(20.0, 400.0), *, window_s=0.25,
     ========================  ====  ========  ==============================================================
     """
     _band_pair(band)  # the arguments' types before any work on the record
+    check_settings(window_s=window_s, hop_fraction=hop_fraction, zero_pad=zero_pad, threshold_dB=threshold_dB,
+                   fit_threshold_dB=fit_threshold_dB, present_threshold=present_threshold,
+                   exclude_supply_harmonics=exclude_supply_harmonics, guard_Hz=guard_Hz, min_floor=min_floor)
     if channels is not None and (isinstance(channels, (str, bytes)) or not hasattr(channels, "__iter__")):
         raise ConfigTypeError(f"detect(channels={channels!r:.60}): a {type(channels).__name__}; must be a list of "
                               f"channel names from {', '.join(CHANNELS)}, or None (all)")

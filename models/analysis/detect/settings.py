@@ -117,3 +117,30 @@ def parse_band(text):
     if not (0 <= lo < hi and math.isfinite(hi)):
         raise ConfigError(f"--band {text!r}: needs 0 <= LO < HI")
     return lo, hi
+
+
+#: ``detect``'s numeric settings: (the test, what is allowed) of each, checked before any work on the record.
+_SETTING_RULES = {
+    "window_s": (lambda v: v > 0, "> 0 [s]"),
+    "hop_fraction": (lambda v: 0 < v <= 1, "in (0, 1]"),
+    "zero_pad": (lambda v: v >= 1 and float(v).is_integer(), "a whole number >= 1"),
+    "threshold_dB": (lambda v: True, "finite [dB]"),
+    "fit_threshold_dB": (lambda v: True, "finite [dB]"),
+    "present_threshold": (lambda v: 0 <= v <= 1, "in [0, 1]"),
+    "min_floor": (lambda v: v > 0, "> 0"),
+    "guard_Hz": (lambda v: v >= 0, ">= 0 [Hz], or None (2/window)"),
+}
+
+
+def check_settings(**settings) -> None:
+    """Refuse, by name, a ``detect`` setting that is not a finite number within what is allowed (a str, a bool, NaN,
+    a zero window or hop), and an ``exclude_supply_harmonics`` that is not a bool, before any work on the record."""
+    from ...parameters.errors import check_flag
+    check_flag("detect", "exclude_supply_harmonics", settings.pop("exclude_supply_harmonics"))
+    for name, value in settings.items():
+        if name == "guard_Hz" and value is None:
+            continue
+        test, allowed = _SETTING_RULES[name]
+        number = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+        if not number or not math.isfinite(float(value)) or not test(float(value)):
+            raise ConfigTypeError(f"detect({name}={value!r:.40}): must be a finite number {allowed}")
