@@ -405,9 +405,10 @@ def test_ctrl_c_of_the_axle_load_map_says_what_its_files_hold(tmp_path, monkeypa
 
 @pytest.mark.parametrize("setting, value, allowed", [
     ("zero_pad", 0, "a whole number >= 1"), ("zero_pad", 2.5, "a whole number >= 1"),
-    ("hop_fraction", 0, "in (0, 1]"), ("window_s", "0.25", "> 0 [s]"), ("window_s", 0.0, "> 0 [s]"),
-    ("threshold_dB", float("nan"), "finite [dB]"), ("present_threshold", 1.5, "in [0, 1]"),
-    ("min_floor", True, "> 0"), ("guard_Hz", -1.0, ">= 0 [Hz]")])
+    ("hop_fraction", 0, "a number in (0, 1]"), ("window_s", "0.25", "a number > 0 [s]"),
+    ("window_s", 0.0, "a number > 0 [s]"), ("threshold_dB", float("nan"), "a finite number [dB]"),
+    ("present_threshold", 1.5, "a number in [0, 1]"), ("min_floor", True, "a number > 0"),
+    ("guard_Hz", -1.0, "a number >= 0 [Hz]")])
 def test_detect_refuses_a_bad_setting_before_reading_the_record(setting, value, allowed):
     """Campaign cases A58-A61: zero_pad=0 was a ZeroDivisionError, hop_fraction=0 a hop of one sample, a str window
     Python's own message, a NaN threshold taken without a word. Refused naming the setting, before any work (the

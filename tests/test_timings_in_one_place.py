@@ -13,6 +13,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PLACE = ROOT / "docs" / "performance.md"
+#: Written by a script and quoting the program's own messages verbatim (benchmarks/campaign.py --write).
+VERBATIM = {ROOT / "docs" / "campaign.md"}
 
 NUM = r"(?<![\d.])\d+(?:\.\d+)?"  # a whole number: not the "3" of "1.3"
 TIME = r"(?:s|ms|µs|us|min|h)"
@@ -42,7 +44,7 @@ def timing_lines(text):
 def test_no_doc_but_performance_md_quotes_a_timing():
     found = []
     for path in [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")):
-        if path == PLACE:
+        if path == PLACE or path in VERBATIM:
             continue
         found += [f"{path.relative_to(ROOT)}:{n}: {line.strip()[:120]}"
                   for n, line in timing_lines(path.read_text(encoding="utf-8"))]

@@ -121,14 +121,14 @@ def parse_band(text):
 
 #: ``detect``'s numeric settings: (the test, what is allowed) of each, checked before any work on the record.
 _SETTING_RULES = {
-    "window_s": (lambda v: v > 0, "> 0 [s]"),
-    "hop_fraction": (lambda v: 0 < v <= 1, "in (0, 1]"),
+    "window_s": (lambda v: v > 0, "a number > 0 [s]"),
+    "hop_fraction": (lambda v: 0 < v <= 1, "a number in (0, 1]"),
     "zero_pad": (lambda v: v >= 1 and float(v).is_integer(), "a whole number >= 1"),
-    "threshold_dB": (lambda v: True, "finite [dB]"),
-    "fit_threshold_dB": (lambda v: True, "finite [dB]"),
-    "present_threshold": (lambda v: 0 <= v <= 1, "in [0, 1]"),
-    "min_floor": (lambda v: v > 0, "> 0"),
-    "guard_Hz": (lambda v: v >= 0, ">= 0 [Hz], or None (2/window)"),
+    "threshold_dB": (lambda v: True, "a finite number [dB]"),
+    "fit_threshold_dB": (lambda v: True, "a finite number [dB]"),
+    "present_threshold": (lambda v: 0 <= v <= 1, "a number in [0, 1]"),
+    "min_floor": (lambda v: v > 0, "a number > 0"),
+    "guard_Hz": (lambda v: v >= 0, "a number >= 0 [Hz], or None (2/window)"),
 }
 
 
@@ -143,4 +143,4 @@ def check_settings(**settings) -> None:
         test, allowed = _SETTING_RULES[name]
         number = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
         if not number or not math.isfinite(float(value)) or not test(float(value)):
-            raise ConfigTypeError(f"detect({name}={value!r:.40}): must be a finite number {allowed}")
+            raise ConfigTypeError(f"detect({name}={value!r:.40}): must be {allowed}")
