@@ -227,7 +227,7 @@ README_RUN = os.environ.get("WHEELSET_DRIVE_README_RUN") == "1"
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not README_RUN, reason="runs every README command (over 50 min): set WHEELSET_DRIVE_README_RUN=1")
+@pytest.mark.skipif(not README_RUN, reason="runs every README command (about 10 min idle, far longer under load; docs/performance.md): set WHEELSET_DRIVE_README_RUN=1")
 def test_the_readme_runs_in_order_on_a_fresh_copy(tmp_path):
     """Every command of the README, in order, in a fresh copy, as the activated venv runs them: ``wheelset-drive``
     is this interpreter's ``-m models.cli``, ``python`` this interpreter; the set-up commands (venv, install,
